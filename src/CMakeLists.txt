@@ -15,6 +15,7 @@ add_library(kneesim
   math/patellofemoral_kinematics.cc
   # numerics: SUNDIALS wrappers
   numerics/newton_solver.cc
+  numerics/pseudo_transient_solver.cc
   numerics/implicit_integrator.cc
   # geometry: meshes, mesh I/O, validation, proximity
   geometry/triangle_mesh.cc

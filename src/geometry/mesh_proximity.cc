@@ -156,23 +156,41 @@ Vector3 MeshProximity::CalcFeaturePseudonormal(std::int32_t t, TriangleFeature f
   return face_normals_[t];
 }
 
-void MeshProximity::CalcSmoothNormal(const ClosestPoint& c, Vector3* n_M, Matrix3* dn_dp) const {
+MeshProximity::SmoothSurfacePoint MeshProximity::CalcSmoothSurface(const ClosestPoint& c, const Vector3& p,
+                                                                   bool with_derivatives) const {
+  // Phong shape factor: 1/2 reproduces the sag of a sphere through the vertices.
+  constexpr double kShape = 0.5;
   const auto& tri = mesh_.triangles[c.triangle];
-  const Vector3& a = mesh_.vertices[tri[0]];
-  const Vector3 e1 = mesh_.vertices[tri[1]] - a, e2 = mesh_.vertices[tri[2]] - a;
-  const Vector3& N0 = vertex_pseudonormals_[tri[0]];
-  const Vector3& N1 = vertex_pseudonormals_[tri[1]];
-  const Vector3& N2 = vertex_pseudonormals_[tri[2]];
-  // Barycentric (u, v) of Q = a + u e1 + v e2, from the Gram system.
+  const Vector3* v[3] = {&mesh_.vertices[tri[0]], &mesh_.vertices[tri[1]], &mesh_.vertices[tri[2]]};
+  const Vector3* N[3] = {&vertex_pseudonormals_[tri[0]], &vertex_pseudonormals_[tri[1]],
+                         &vertex_pseudonormals_[tri[2]]};
+  const Vector3 e1 = *v[1] - *v[0], e2 = *v[2] - *v[0];
+  // Barycentric (u, w) of Q = v0 + u e1 + w e2, from the Gram system.
   Eigen::Matrix<double, 3, 2> E;
   E << e1, e2;
   const Eigen::Matrix2d G = E.transpose() * E;
   const Eigen::Matrix<double, 2, 3> duv_dQ = G.inverse() * E.transpose();
-  const Eigen::Vector2d uv = duv_dQ * (c.p_MQ - a);
-  const Vector3 m = (1 - uv(0) - uv(1)) * N0 + uv(0) * N1 + uv(1) * N2;
+  const Eigen::Vector2d uv = duv_dQ * (c.p_MQ - *v[0]);
+  const double b[3] = {1 - uv(0) - uv(1), uv(0), uv(1)};
+  const Vector3& Q = c.p_MQ;
+
+  // Normal: unit interpolation of the vertex normals.
+  const Vector3 m = b[0] * *N[0] + b[1] * *N[1] + b[2] * *N[2];
   const double m_norm = m.norm();
-  *n_M = m / m_norm;
-  if (!dn_dp) return;
+  SmoothSurfacePoint r;
+  r.n = m / m_norm;
+  // Surface point: S = Q + kShape sum_i b_i (pi_i - Q), pi_i - Q = -h_i N_i.
+  double h[3];
+  Vector3 S = Q;
+  for (int i = 0; i < 3; ++i) {
+    h[i] = (Q - *v[i]).dot(*N[i]);
+    S -= kShape * b[i] * h[i] * *N[i];
+  }
+  const Vector3 d = p - S;
+  r.gap = r.n.dot(d);
+  r.dgap_dp = r.n;
+  if (!with_derivatives) return r;
+
   // How Q moves with the query point for the closest-point feature.
   Matrix3 dQ_dp = Matrix3::Zero();
   switch (c.feature) {
@@ -189,9 +207,21 @@ void MeshProximity::CalcSmoothNormal(const ClosestPoint& c, Vector3* n_M, Matrix
     }
     default: break;  // a vertex: Q stays
   }
-  Eigen::Matrix<double, 3, 2> dm_duv;
-  dm_duv << N1 - N0, N2 - N0;
-  *dn_dp = (Matrix3::Identity() - *n_M * n_M->transpose()) / m_norm * dm_duv * duv_dQ * dQ_dp;
+  // db_i/dQ (rows), with db_0 = -(du + dw).
+  Eigen::Matrix<double, 3, 3> db_dQ;
+  db_dQ.row(1) = duv_dQ.row(0);
+  db_dQ.row(2) = duv_dQ.row(1);
+  db_dQ.row(0) = -(duv_dQ.row(0) + duv_dQ.row(1));
+  Matrix3 dm_dQ = Matrix3::Zero(), dS_dQ = Matrix3::Identity();
+  for (int i = 0; i < 3; ++i) {
+    dm_dQ += *N[i] * db_dQ.row(i);
+    // d(b_i h_i N_i)/dQ = N_i (h_i db_i/dQ + b_i N_i^T)
+    dS_dQ -= kShape * *N[i] * (h[i] * db_dQ.row(i) + b[i] * N[i]->transpose());
+  }
+  r.dn_dp = (Matrix3::Identity() - r.n * r.n.transpose()) / m_norm * dm_dQ * dQ_dp;
+  // g = n . (P - S(Q(P))):  dg/dP = n^T (I - dS/dQ dQ/dP) + (P - S)^T dn/dP.
+  r.dgap_dp = (r.n.transpose() * (Matrix3::Identity() - dS_dQ * dQ_dp) + d.transpose() * r.dn_dp).transpose();
+  return r;
 }
 
 bool MeshProximity::IsBoundaryFeature(std::int32_t t, TriangleFeature feature) const {

@@ -68,6 +68,8 @@ void NormalContactLaw::Validate(const std::string& source) const {
   };
   if (kind == ContactLawKind::kAugmentedLagrangian) {
     if (!(penalty > 0)) fail("penalty", penalty, "> 0");
+    if (!(penalty_growth >= 1)) fail("penalty_growth", penalty_growth, ">= 1");
+    if (!(max_penalty_growth >= 1)) fail("max_penalty_growth", max_penalty_growth, ">= 1");
     if (!(penetration_tolerance > 0)) fail("penetration_tolerance", penetration_tolerance, "> 0");
   } else {
     if (!(foundation_stiffness > 0)) fail("foundation_stiffness", foundation_stiffness, "> 0");

@@ -16,4 +16,10 @@ FrictionLaw::Result FrictionLaw::Calc(const Vector3& u, double N) const {
   return r;
 }
 
+Vector3 FrictionLaw::RetainSlip(const Vector3& slip_t) const {
+  const double limit = retained_slip_ratio * regularisation_slip;
+  const double length = slip_t.norm();
+  return length <= limit ? slip_t : Vector3(slip_t * (limit / length));
+}
+
 }  // namespace kneesim

@@ -40,7 +40,8 @@ MeshContactState MeshContactPair::MakeState() const {
   s.last_query_distance.assign(n, 0.0);
   s.last_query_y_A.assign(n, Vector3::Zero());
   s.multiplier.assign(n, 0.0);
-  s.committed_y_A.assign(n, Vector3::Zero());
+  s.slip_anchor_A.assign(n, Vector3::Zero());
+  s.slip_t_A.assign(n, Vector3::Zero());
   s.y_A.assign(n, Vector3::Zero());
   s.gap.assign(n, 0.0);
   s.pressure.assign(n, 0.0);
@@ -55,6 +56,8 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   const Matrix3 R_WA = X_WA.linear();
   const Vector3 o_A = X_WA.translation(), o_B = X_WB.translation();
   const bool al = normal_law_.kind == ContactLawKind::kAugmentedLagrangian;
+  NormalContactLaw normal_law = normal_law_;
+  normal_law.penalty *= state->penalty_scale;
   const bool friction = state->has_committed && friction_law_.coefficient > 0;
 
   for (std::size_t i = 0; i < p_BN_.size(); ++i) {
@@ -62,10 +65,11 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
     state->y_A[i] = y;
     state->pressure[i] = 0.0;
     state->force_B_W[i].setZero();
+    state->slip_t_A[i].setZero();
 
     // Culling: a node known to be outside by more than its cut-off stays outside
     // while it has moved less than the difference.
-    const double cutoff = (al ? state->multiplier[i] / normal_law_.penalty : 0.0) + kCullingMargin;
+    const double cutoff = (al ? state->multiplier[i] / normal_law.penalty : 0.0) + kCullingMargin;
     if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff &&
         (y - state->last_query_y_A[i]).norm() < state->last_query_distance[i] - cutoff) {
       state->gap[i] = state->last_query_distance[i];
@@ -83,36 +87,36 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
       continue;
     }
 
-    const double delta = -cp.signed_distance;
-    const PressureAndSlope law = normal_law_.CalcPressure(delta, state->multiplier[i]);
+    // Gap, normal and their derivatives on the smooth surface through the facets.
+    const MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, with_stiffness);
+    state->gap[i] = surface.gap;
+    const double delta = -surface.gap;
+    const PressureAndSlope law = normal_law.CalcPressure(delta, state->multiplier[i]);
     if (law.pressure <= 0) continue;
     const double a = node_area_[i];
-    // The gap grows along n_gap (the distance gradient); the force acts along the
-    // smooth normal n (see MeshProximity::CalcSmoothNormal).
-    const Vector3& n_gap = cp.n_M;
-    Vector3 n;
-    Matrix3 N_y = Matrix3::Zero();
-    master_->CalcSmoothNormal(cp, &n, with_stiffness ? &N_y : nullptr);
+    const Vector3& n = surface.n;
+    const Matrix3& N_y = surface.dn_dp;
     const double normal_force = law.pressure * a;
     Vector3 f_A = normal_force * n;
     state->pressure[i] = law.pressure;
 
     Matrix3 K_A = Matrix3::Zero();
     if (with_stiffness) {
-      // d(p a n)/dy = a n (dp/ddelta)(ddelta/dy) + p a dn/dy, ddelta/dy = -n_gap^T.
-      K_A = -a * law.slope * n * n_gap.transpose() + normal_force * N_y;
+      // d(p a n)/dy = a n (dp/ddelta)(ddelta/dy) + p a dn/dy, ddelta/dy = -dg/dy.
+      K_A = -a * law.slope * n * surface.dgap_dp.transpose() + normal_force * N_y;
     }
     if (friction) {
-      const Vector3 u = y - state->committed_y_A[i];
+      const Vector3 u = y - state->slip_anchor_A[i];
       const double un = n.dot(u);
       const Vector3 u_t = u - un * n;
+      state->slip_t_A[i] = u_t;
       const FrictionLaw::Result fr = friction_law_.Calc(u_t, normal_force);
       f_A += fr.force;
       if (with_stiffness) {
-        // du_t/dy = I - n n^T - (un I + n u^T) dn/dy;  dN/dy = -a p' n_gap^T.
+        // du_t/dy = I - n n^T - (un I + n u^T) dn/dy;  dN/dy = -a p' dg/dy^T.
         const Matrix3 du_t = Matrix3::Identity() - n * n.transpose() -
                              (un * Matrix3::Identity() + n * u.transpose()) * N_y;
-        K_A += fr.d_force_d_slip * du_t - fr.d_force_d_normal * (a * law.slope) * n_gap.transpose();
+        K_A += fr.d_force_d_slip * du_t - fr.d_force_d_normal * (a * law.slope) * surface.dgap_dp.transpose();
       }
     }
 
@@ -172,12 +176,17 @@ double MeshContactPair::UpdateMultipliers(MeshContactState* state) const {
   if (normal_law_.kind != ContactLawKind::kAugmentedLagrangian) return max_delta;
   // Uzawa: the new multiplier is the pressure the node carried.
   state->multiplier = state->pressure;
+  state->penalty_scale = std::min(state->penalty_scale * normal_law_.penalty_growth, normal_law_.max_penalty_growth);
   return max_delta;
 }
 
 void MeshContactPair::CommitConfiguration(MeshContactState* state) const {
-  state->committed_y_A = state->y_A;
+  for (std::size_t i = 0; i < p_BN_.size(); ++i) {
+    const bool stuck = state->has_committed && state->pressure[i] > 0;
+    state->slip_anchor_A[i] = state->y_A[i] - (stuck ? friction_law_.RetainSlip(state->slip_t_A[i]) : Vector3::Zero());
+  }
   state->has_committed = true;
+  state->penalty_scale = 1.0;
 }
 
 }  // namespace kneesim

@@ -89,11 +89,14 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
     forces->tibial_regions = model_.tibiofemoral_contact().Summarise(X_GF, state_->tibiofemoral);
   }
 
-  // Patello-femoral contact: master femur, nodes on the button.
+  // Patello-femoral contact: master the button, nodes on the femur.
   pair.SetZero();
-  model_.patellofemoral_contact().Evaluate(X_GF, X_GP, &state_->patellofemoral, &pair, with_stiffness);
-  Scatter(kFemur, kPatella, pair, with_stiffness, &wrench_, &stiffness_);
-  if (forces) forces->patellofemoral = model_.patellofemoral_contact().Summarise(X_GF, state_->patellofemoral)[0];
+  model_.patellofemoral_contact().Evaluate(X_GP, X_GF, &state_->patellofemoral, &pair, with_stiffness);
+  Scatter(kPatella, kFemur, pair, with_stiffness, &wrench_, &stiffness_);
+  if (forces) {
+    forces->patellofemoral = model_.patellofemoral_contact().Summarise(X_GP, state_->patellofemoral)[0];
+    forces->patellofemoral.f_B_W = -forces->patellofemoral.f_B_W;  // on the patella, not the femur
+  }
 
   // Patellar tendon: springs from the insert (A) to the patella (B). Its equation
   // sees a slack line with the slope kSlackEquationSlope of its stiffness, so that
@@ -178,23 +181,11 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
   }
 }
 
-void KneeEquilibrium::SetPatellaFrozen(bool frozen) {
-  patella_frozen_ = frozen;
-  frozen_u_ = GetUnknowns();
+Eigen::VectorXd KneeEquilibrium::CalcFlowSigns() {
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(kSize);
+  s(kQuadriceps) = -1.0;
+  return s;
 }
-
-void KneeEquilibrium::SetPatellaRegularisation(double c_force, double c_moment) {
-  regularisation_force_ = c_force;
-  regularisation_moment_ = c_moment;
-  anchor_u_ = GetUnknowns();
-}
-
-namespace {
-// Rows [kPatellaPosition, kQuadriceps] of a frozen patella: u_i - u_i0 in units that
-// meet the equations' scales (a 1 N or 1 N m residual per unit of the unknown's scale).
-constexpr int kFrozenFirst = KneeEquilibrium::kPatellaPosition;
-constexpr int kFrozenCount = KneeEquilibrium::kSize - KneeEquilibrium::kPatellaPosition;
-}  // namespace
 
 bool KneeEquilibrium::CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F) {
   Evaluate(u, false, nullptr);
@@ -207,15 +198,6 @@ bool KneeEquilibrium::CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F)
   F->segment<3>(kPatellaPosition) = wrench_.segment<3>(6 * kPatella + 3);
   F->segment<3>(kPatellaRotation) = wrench_.segment<3>(6 * kPatella);
   (*F)(kQuadriceps) = tendon_tension_ - split_.tendon_tension_target;
-  if (regularisation_force_ > 0 || regularisation_moment_ > 0) {
-    F->segment<2>(kPsi) += regularisation_moment_ * (u.segment<2>(kPsi) - anchor_u_.segment<2>(kPsi));
-    F->segment<3>(kInsert) += regularisation_force_ * (u.segment<3>(kInsert) - anchor_u_.segment<3>(kInsert));
-    F->segment<3>(kPatellaPosition) +=
-        regularisation_force_ * (u.segment<3>(kPatellaPosition) - anchor_u_.segment<3>(kPatellaPosition));
-    F->segment<3>(kPatellaRotation) +=
-        regularisation_moment_ * (u.segment<3>(kPatellaRotation) - anchor_u_.segment<3>(kPatellaRotation));
-  }
-  if (patella_frozen_) F->segment<kFrozenCount>(kFrozenFirst) = u.segment<kFrozenCount>(kFrozenFirst) - frozen_u_.segment<kFrozenCount>(kFrozenFirst);
   return true;
 }
 
@@ -243,16 +225,6 @@ bool KneeEquilibrium::CalcJacobian(const Eigen::VectorXd& u, Eigen::MatrixXd* J)
   J->middleRows<3>(kPatellaPosition) = dW.middleRows<3>(6 * kPatella + 3);
   J->middleRows<3>(kPatellaRotation) = dW.middleRows<3>(6 * kPatella);
   J->row(kQuadriceps) = d_tendon_tension_ * J_q;
-  for (int i = 0; i < 2; ++i) (*J)(kPsi + i, kPsi + i) += regularisation_moment_;
-  for (int i = 0; i < 3; ++i) {
-    (*J)(kInsert + i, kInsert + i) += regularisation_force_;
-    (*J)(kPatellaPosition + i, kPatellaPosition + i) += regularisation_force_;
-    (*J)(kPatellaRotation + i, kPatellaRotation + i) += regularisation_moment_;
-  }
-  if (patella_frozen_) {
-    J->middleRows<kFrozenCount>(kFrozenFirst).setZero();
-    J->block<kFrozenCount, kFrozenCount>(kFrozenFirst, kFrozenFirst).setIdentity();
-  }
   return true;
 }
 

@@ -85,9 +85,18 @@ KneeModel::KneeModel(const ImplantDescription& implant, const KneeParameters& pa
     regions[i] = insert_I.vertices[i].x() < 0 ? kMedialRegion : kLateralRegion;
   tibiofemoral_ = std::make_unique<MeshContactPair>(femur_surface_F, insert_I, law,
                                                     parameters.contact.friction, regions);
-  patellofemoral_ = std::make_unique<MeshContactPair>(
-      femur_surface_F, Shifted(implant.patellar_button.contact_surface_G, patella_shift - p_GPo), law,
-      parameters.contact.friction);
+  // Patello-femoral: the button is the master and the femoral component carries the
+  // nodes. Node forces act along the master's normals, and a dome's normals all pass
+  // through its centre, so contact exerts no moment about it whatever the pressure
+  // distribution: the patella's rotations about the dome centre (tilt in a congruent
+  // groove) are held by the tendons, as on the real implant. With the femur as master,
+  // the nodes' frozen augmented-Lagrangian pressures would act along the groove's
+  // normals and, moving with the dome, give a spurious couple that cancelled the
+  // tendons' weak restoring stiffness in tilt (measured: singular Newton matrices).
+  auto button_surface_P = std::make_shared<MeshProximity>(
+      Shifted(implant.patellar_button.contact_surface_G, patella_shift - p_GPo));
+  patellofemoral_ = std::make_unique<MeshContactPair>(button_surface_P, femur_surface_F->mesh(), law,
+                                                      parameters.contact.friction);
 
   // Tendon and ligament lines in body frames. The patellar tendon's reference length
   // is its length at the reference pose (including the height offset): slack-free

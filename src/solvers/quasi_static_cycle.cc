@@ -10,18 +10,11 @@
 #include "kneesim/common/error.h"
 #include "kneesim/common/units.h"
 #include "kneesim/math/rotation.h"
+#include "kneesim/numerics/pseudo_transient_solver.h"
 
 namespace kneesim {
 namespace {
 
-// Proximal passes of the patella (see SolveInStages): the rotational regularisation
-// starts at 10 N m/rad (the order of the tendons' restoring stiffness at 1 kN) and
-// moves tenfold per pass within [1e-3, 1e3] N m/rad; the force regularisation is
-// 1e4 times larger per metre, which weighs a patellar radius of 10 mm alike.
-constexpr double kFirstRegularisation = 10.0;
-constexpr double kMinRegularisation = 1e-3;
-constexpr double kRegularisationStep = 0.3;
-constexpr double kRegularisationForcePerMoment = 1e4;
 constexpr double kMaxScaledNewtonStep = 5.0;
 // Seating searches (SeatBodies): +-2 mm in 40 bisections (2 nm).
 constexpr double kSeatingRange = 2e-3;
@@ -64,7 +57,7 @@ KneeState QuasiStaticCycleSolver::MakeInitialState() const {
   model_.tibiofemoral_contact().Evaluate(X_GF, MakeRigidTransform(Matrix3::Identity(), state.q.p_GI),
                                          &state.tibiofemoral, &scratch, false);
   model_.tibiofemoral_contact().CommitConfiguration(&state.tibiofemoral);
-  model_.patellofemoral_contact().Evaluate(X_GF, state.q.X_GP, &state.patellofemoral, &scratch, false);
+  model_.patellofemoral_contact().Evaluate(state.q.X_GP, X_GF, &state.patellofemoral, &scratch, false);
   model_.patellofemoral_contact().CommitConfiguration(&state.patellofemoral);
   return state;
 }
@@ -141,41 +134,6 @@ SampleKinematics QuasiStaticCycleSolver::CalcKinematics(const KneeState& state) 
   return k;
 }
 
-NewtonReport QuasiStaticCycleSolver::SolveInStages(KneeEquilibrium* equilibrium, const Eigen::VectorXd& u0,
-                                                  const NewtonOptions& options, Eigen::VectorXd* u,
-                                                  SolverDiagnostics* diag) const {
-  // Stage 1: the tibio-femoral joint with the patella held where it is.
-  *u = u0;
-  equilibrium->SetPatellaFrozen(true);
-  const NewtonReport held = newton_->Solve(*equilibrium, u, options);
-  diag->newton_iterations += held.iterations;
-  equilibrium->SetPatellaFrozen(false);
-  if (!held.converged) *u = u0;
-
-  // Stage 2: pseudo-transient passes. Each solves the equations plus a
-  // regularisation of the patella toward the last pass's pose (well conditioned, so
-  // Newton converges), with c falling tenfold per pass; a failed pass ends the
-  // ladder at the last good pose. Stage 3, the plain equations from there, decides.
-  for (double c = kFirstRegularisation; c >= kMinRegularisation; c *= kRegularisationStep) {
-    equilibrium->SetFromUnknowns(*u);
-    *u = equilibrium->GetUnknowns();
-    const Eigen::VectorXd anchor = *u;
-    equilibrium->SetPatellaRegularisation(c * kRegularisationForcePerMoment, c);
-    const NewtonReport pass = newton_->Solve(*equilibrium, u, options);
-    diag->newton_iterations += pass.iterations;
-    if (std::getenv("KNEESIM_DEBUG"))
-      std::fprintf(stderr, "  pass c=%g conv=%d it=%d res=%g\n", c, pass.converged, pass.iterations, pass.residual_norm);
-    if (!pass.converged) {
-      *u = anchor;
-      break;
-    }
-  }
-  equilibrium->SetPatellaRegularisation(0, 0);
-  NewtonReport final_solve = newton_->Solve(*equilibrium, u, options);
-  diag->newton_iterations += final_solve.iterations;
-  return final_solve;
-}
-
 namespace {
 // Bisection for the root of a function increasing in x on [lo, hi]; returns the
 // end nearer the root if there is no sign change.
@@ -224,8 +182,8 @@ void QuasiStaticCycleSolver::SeatBodies(const LoadSplit& split, KneeState* state
       pair.SetZero();
       RigidTransform X_GP = X_GP0;
       X_GP.translation() += s * direction;
-      model_.patellofemoral_contact().Evaluate(X_GF, X_GP, &state->patellofemoral, &pair, false);
-      return -pair.wrench.segment<3>(9).dot(direction) - pull.norm();  // contact resists the pull
+      model_.patellofemoral_contact().Evaluate(X_GP, X_GF, &state->patellofemoral, &pair, false);
+      return -pair.wrench.segment<3>(3).dot(direction) - pull.norm();  // contact on the patella resists the pull
     };
     state->q.X_GP.translation() +=
         Bisect(patellar_excess, -kSeatingRange, kSeatingRange, kSeatingSteps) * direction;
@@ -277,8 +235,13 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count());
       std::string tried = "Newton with line search from the previous sample";
       if (!report.converged) {
-        report = SolveInStages(&equilibrium, u0, options, &u, &diag);
-        tried += "; then in stages (patella held; then proximal passes of a patellar regularisation)";
+        // Newton's line search stalls where friction saturates in a weakly held
+        // direction; pseudo-transient continuation from the same start follows the
+        // bodies' relaxation instead and ends in Newton's method.
+        u = u0;
+        report = PseudoTransientSolver().Solve(equilibrium, &u, options, KneeEquilibrium::CalcFlowSigns());
+        diag.newton_iterations += report.iterations;
+        tried += "; then pseudo-transient continuation from the same start";
       }
       diag.residual = report.residual_norm;
       if (!report.converged) {

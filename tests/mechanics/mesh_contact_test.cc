@@ -244,6 +244,49 @@ TEST_CASE("Friction: a block sticks below mu N and cannot stay put above it",
   }
 }
 
+TEST_CASE("Friction keeps its traction across committed samples: no creep under a sustained load",
+          "[mechanics][friction]") {
+  // Without memory, each commit would reset the slip and the block would slide by the
+  // stick slip again every sample (creep by eps T / sqrt((mu N)^2 - T^2) per sample).
+  BlockFixture fixture;
+  FrictionLaw friction;  // mu = 0.05, c = 3
+  const MeshContactPair pair(fixture.ground, fixture.block, FoundationLaw(), friction);
+  const double N = 1000.0, T = 0.5 * friction.coefficient * N;
+  NewtonSolver solver(3);
+  NewtonOptions options;
+  options.residual_tolerance = 1e-6;
+  options.u_scale = Eigen::Vector3d::Constant(1e4);
+  options.f_scale = Eigen::Vector3d::Constant(1e-3);
+  MeshContactState state = pair.MakeState();
+  Eigen::VectorXd u = Eigen::Vector3d(0, 0, -1e-6);
+  {
+    BlockOnSurface seat(pair, &state, Vector3(0, 0, -N), RigidTransform::Identity(), true);
+    REQUIRE(solver.Solve(seat, &u, options).converged);
+    pair.CommitConfiguration(&state);
+  }
+  const double x_seated = u(0);
+  const double stick_slip = friction.regularisation_slip * T / std::sqrt(std::pow(friction.coefficient * N, 2) - T * T);
+  double x_first = 0.0;
+  for (int sample = 0; sample < 5; ++sample) {
+    BlockOnSurface push(pair, &state, Vector3(T, 0, -N), RigidTransform::Identity());
+    REQUIRE(solver.Solve(push, &u, options).converged);
+    PairWrench scratch;  // commit the converged configuration, not the last trial
+    pair.Evaluate(RigidTransform::Identity(), Pose(Matrix3::Identity(), u), &state, &scratch, false);
+    pair.CommitConfiguration(&state);
+    if (sample == 0) x_first = u(0) - x_seated;
+  }
+  CHECK(x_first == Approx(stick_slip).epsilon(1e-3));
+  // Five samples later the block has not moved on: it would have crept to 5x without
+  // memory; each solve may leave it 1e-3 N (its tolerance) from equilibrium, 4e-5 of T.
+  CHECK(std::abs(u(0) - x_seated - x_first) < 1e-3 * x_first);
+
+  SECTION("and a reversed load of the same size pulls it back through the stick region") {
+    BlockOnSurface pull(pair, &state, Vector3(-T, 0, -N), RigidTransform::Identity());
+    REQUIRE(solver.Solve(pull, &u, options).converged);
+    CHECK(u(0) - x_seated == Approx(-stick_slip).epsilon(1e-3));
+  }
+}
+
 TEST_CASE("Augmented Lagrangian: Uzawa iterations drive the penetration below the tolerance",
           "[mechanics][contact]") {
   BlockFixture fixture;

@@ -73,12 +73,33 @@ class MeshProximity {
   ClosestPoint FindClosestPoint(const Vector3& p_MP, std::int32_t hint_triangle,
                                 ProximityCounters* counters = nullptr) const;
 
-  /// The smooth (Phong) normal at the closest point: the unit interpolation of the
-  /// angle-weighted vertex normals with Q's barycentric coordinates, continuous over
-  /// the surface, and its derivative with respect to the query point (Q moves with the
-  /// point along the face, along the edge, or not at all at a vertex). Contact forces
-  /// act along it, so that a node sliding over an edge meets no kink in direction.
-  void CalcSmoothNormal(const ClosestPoint& closest, Vector3* n_M, Matrix3* dn_dp) const;
+  /// The smooth surface near a closest point Q, for contact.
+  ///
+  /// A faceted mesh of a curved surface lies inside it by the chord sag, h^2 / (8 R)
+  /// for edges h on radius R (8 um for 1 mm edges on 16 mm): as congruent faceted
+  /// surfaces slide over each other, gaps measured to the facets ripple by that much,
+  /// comparable with the penetrations that carry the load, and the contact forces
+  /// ripple with them. Contact therefore measures gaps to the Phong tessellation of
+  /// the mesh (Boubekeur & Alexa 2008) with shape factor 1/2,
+  ///
+  ///   S(Q) = Q + (1/2) sum_i b_i (pi_i(Q) - Q),  pi_i(Q) = Q - ((Q - v_i) . N_i) N_i,
+  ///
+  /// (b_i: Q's barycentric coordinates, v_i, N_i: the triangle's vertices and
+  /// angle-weighted vertex normals), which reproduces a sphere or cylinder through
+  /// the vertices to second order in h / R and is continuous over edges (an edge's
+  /// points depend only on its two vertices). The normal n is the unit interpolation
+  /// of the N_i, continuous over the surface, so that a node sliding over an edge
+  /// meets no kink in the force's direction. The gap is g = n . (P - S).
+  struct SmoothSurfacePoint {
+    double gap = 0.0;                    ///< g, m
+    Vector3 n = Vector3::UnitZ();        ///< unit smooth normal, M
+    Matrix3 dn_dp = Matrix3::Zero();     ///< dn/dP, 1/m
+    Vector3 dgap_dp = Vector3::UnitZ();  ///< dg/dP, dimensionless
+  };
+  /// Evaluates the smooth surface at the closest point `closest` of the query point
+  /// `p_MP` (Q moves with P along the face, along the edge, or not at all at a vertex).
+  SmoothSurfacePoint CalcSmoothSurface(const ClosestPoint& closest, const Vector3& p_MP,
+                                       bool with_derivatives) const;
 
   /// True if `feature` of `triangle` lies on the boundary of an open patch (a
   /// boundary edge, or a vertex on one). A closest point there means the query

@@ -10,6 +10,13 @@
 //     with the Uzawa update lambda <- p after each equilibrium solve, repeated
 //     until max(delta) < tolerance. k_pen (Pa/m) is a penalty, not a material
 //     property; at convergence the surfaces are rigid to within the tolerance.
+//     Between rigid surfaces Uzawa alone converges slowly (a node that has left
+//     contact sheds its multiplier by only k_pen |delta| per update, while the load
+//     concentrates elsewhere: measured, 20 updates left 25 um on the knee), so each
+//     update also multiplies k_pen by penalty_growth (up to max_penalty_growth times
+//     its initial value, within one sample; Wriggers 2006 sec. 6.3 discusses such
+//     penalty updates), which bounds the penetration by p / k_pen whatever the
+//     multipliers do.
 // (b) Elastic foundation (the compliant polyethylene layer; Bei & Fregly 2004,
 //     Med Eng Phys 26:777; Blankevoort et al. 1991):  p = k * delta for delta > 0,
 //     k = E (1 - nu) / ((1 + nu)(1 - 2 nu) h), E Young's modulus (Pa), nu Poisson's
@@ -52,6 +59,8 @@ struct NormalContactLaw {
   ContactLawKind kind = ContactLawKind::kAugmentedLagrangian;
   /// Penalty stiffness per unit area, Pa/m, for the augmented Lagrangian.
   double penalty = 1e11;
+  double penalty_growth = 2.0;        ///< factor on k_pen per Uzawa update, >= 1
+  double max_penalty_growth = 64.0;   ///< largest k_pen / initial k_pen, >= 1
   /// Largest penetration accepted by the augmented Lagrangian, m.
   double penetration_tolerance = 1e-5;
   /// Foundation stiffness per unit area k, Pa/m (laws b and c).

@@ -9,6 +9,14 @@
 // regularisation (m). For |u_t| << eps the node sticks elastically with tangential
 // stiffness mu N / eps; for |u_t| >> eps it slides with |f_t| -> mu N. The smooth form
 // keeps Newton's tangent continuous (regularised stick region).
+//
+// Memory: the slip is measured from an anchor that moves with the committed
+// configurations. At a commit a node keeps up to `retained_slip_ratio` * eps of its
+// tangential slip (RetainSlip), so a stuck node carries its traction into the next
+// sample instead of starting again from zero (without that, a sustained tangential
+// load would be re-built by a fresh slip of order eps every sample: creep), and a
+// sliding node keeps sliding at mu N c / sqrt(1 + c^2) (0.95 mu N for c = 3) until
+// the motion reverses by about 2 c eps.
 
 #include <Eigen/Core>
 
@@ -19,6 +27,7 @@ namespace kneesim {
 struct FrictionLaw {
   double coefficient = 0.05;  ///< mu, dimensionless, >= 0
   double regularisation_slip = 1e-5;  ///< eps, m, > 0
+  double retained_slip_ratio = 3.0;   ///< c, dimensionless, >= 0 (0: no memory)
 
   /// Friction force on the node and its derivatives.
   struct Result {
@@ -29,6 +38,10 @@ struct FrictionLaw {
 
   /// `slip_t`: tangential slip u_t (m); `normal_force`: N (N).
   Result Calc(const Vector3& slip_t, double normal_force) const;
+
+  /// The part of the tangential slip `slip_t` (m) a committed node keeps: slip_t
+  /// itself up to the length c eps, else its direction at that length.
+  Vector3 RetainSlip(const Vector3& slip_t) const;
 };
 
 }  // namespace kneesim

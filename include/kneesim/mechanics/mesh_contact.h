@@ -4,10 +4,11 @@
 // Body A carries the master surface (a MeshProximity in A's frame); body B carries
 // the contact nodes: the vertices of its articular mesh, each with the lumped area
 // a_i (a third of the area of each adjacent triangle). For node i at y_i (its
-// position in A's frame) the closest point on A's surface gives the signed gap g_i
-// (growing along the distance gradient) and the outward normal n_i, the smooth
-// vertex-interpolated normal at the closest point (MeshProximity::CalcSmoothNormal),
-// so that a node sliding over a mesh edge meets no kink in the force's direction;
+// position in A's frame) the closest point on A's facets locates it on the smooth
+// surface through them (MeshProximity::CalcSmoothSurface), which gives the signed
+// gap g_i and the outward normal n_i: measured to the facets, gaps of congruent
+// curved surfaces would ripple by the chord sag as they slide, and forces along the
+// facet normals would kink at every edge;
 // the penetration is delta_i = -g_i. The node carries
 //
 //   f_i = p(delta_i, lambda_i) a_i n_i  +  f_t,i      (force on B, in A's frame)
@@ -51,12 +52,14 @@ struct MeshContactState {
   std::vector<double> last_query_distance;   ///< signed distance at the last query, m
   std::vector<Vector3> last_query_y_A;       ///< node position in A at the last query, m
   std::vector<double> multiplier;            ///< augmented-Lagrangian lambda_i, Pa
-  std::vector<Vector3> committed_y_A;        ///< node position in A at the last commit, m
+  double penalty_scale = 1.0;                ///< k_pen / initial k_pen in this sample's updates
+  std::vector<Vector3> slip_anchor_A;        ///< friction slip is measured from here, A, m
   bool has_committed = false;                ///< false: no slip history yet (no friction)
   // Results of the last evaluation, per node:
   std::vector<Vector3> y_A;        ///< node position in A, m
   std::vector<double> gap;         ///< signed gap g_i, m (large positive if not queried)
   std::vector<double> pressure;    ///< p_i, Pa
+  std::vector<Vector3> slip_t_A;   ///< tangential friction slip u_t, m, A (0 if no friction)
   std::vector<Vector3> force_B_W;  ///< f_i on B, N, W
   ProximityCounters counters;
 };
@@ -92,14 +95,17 @@ class MeshContactPair {
                                               const MeshContactState& state) const;
 
   /// Augmented-Lagrangian (Uzawa) update after an equilibrium solve:
-  /// lambda_i <- p_i = max(0, lambda_i + k_pen delta_i) (onset-smoothed). Returns the largest penetration of
+  /// lambda_i <- p_i = max(0, lambda_i + k_pen delta_i) (onset-smoothed), and k_pen
+  /// grows by the law's penalty_growth (CommitConfiguration resets it). Returns the largest penetration of
   /// the last evaluation (m), which the caller compares with the tolerance.
   double UpdateMultipliers(MeshContactState* state) const;
 
   /// Largest penetration of the last evaluation, m.
   double CalcMaxPenetration(const MeshContactState& state) const;
 
-  /// Makes the last evaluated configuration the reference of the friction slip.
+  /// Makes the last evaluated configuration the reference of the friction slip:
+  /// each node's anchor moves to its position less the slip it retains
+  /// (FrictionLaw::RetainSlip); nodes out of contact keep no slip.
   void CommitConfiguration(MeshContactState* state) const;
 
  private:

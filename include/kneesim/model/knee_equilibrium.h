@@ -68,20 +68,11 @@ class KneeEquilibrium : public NonlinearSystem {
   /// Forces at the state's configuration (evaluates everything once).
   KneeForces CalcForces();
 
-  /// Holds the patella and the quadriceps force at their current values: their
-  /// equations become u_i - u_i0 = 0. A solve in stages (tibio-femoral first, then
-  /// everything) keeps Newton's first steps from swinging the weakly held patella
-  /// (a dome in a congruent groove resists tilt only through friction and the
-  /// tendons' geometric stiffness).
-  void SetPatellaFrozen(bool frozen);
-
-  /// Proximal regularisation of the patella: adds c_f (p - p_a) to its force and
-  /// c_m (v - v_a) to its moment equations, with the anchor (p_a, v_a) its current
-  /// pose. A sequence of solves with c -> 0, each anchored at the last solution
-  /// (pseudo-transient continuation), reaches the true equilibrium from far-off
-  /// starts where the weak patellar modes make plain Newton steps useless. c = 0
-  /// switches it off; the final solve always runs without it.
-  void SetPatellaRegularisation(double c_force_N_per_m, double c_moment_Nm_per_rad);
+  /// Signs s of the stable pseudo-time flow du/dtau = s F for the
+  /// PseudoTransientSolver: +1 for the force and moment balances (a body moves along
+  /// the net force on it), -1 for the tendon equation (more quadriceps force
+  /// stretches the patellar tendon).
+  static Eigen::VectorXd CalcFlowSigns();
 
  private:
   KneeConfiguration ConfigurationOf(const Eigen::VectorXd& u) const;
@@ -99,10 +90,6 @@ class KneeEquilibrium : public NonlinearSystem {
   Eigen::Matrix<double, 18, 1> dW_dTq_;
   Eigen::Matrix<double, 1, 18> d_tendon_tension_;
   double tendon_tension_ = 0.0;
-  bool patella_frozen_ = false;
-  Eigen::VectorXd frozen_u_;
-  double regularisation_force_ = 0.0, regularisation_moment_ = 0.0;
-  Eigen::VectorXd anchor_u_;
 };
 
 }  // namespace kneesim

@@ -38,9 +38,6 @@ class QuasiStaticCycleSolver {
  private:
   void CalibrateCollaterals(const LoadSample& load, KneeState* state) const;
   void SeatBodies(const LoadSplit& split, KneeState* state) const;
-  NewtonReport SolveInStages(KneeEquilibrium* equilibrium, const Eigen::VectorXd& u0,
-                             const NewtonOptions& options, Eigen::VectorXd* u,
-                             SolverDiagnostics* diag) const;
   SampleKinematics CalcKinematics(const KneeState& state) const;
 
   const KneeModel& model_;
