@@ -12,6 +12,7 @@ namespace {
 constexpr double kRefusedGrowth = 10.0;  // a step may raise |F_s| this much
 constexpr double kRefusalCut = 0.25;     // tau after a refused step
 constexpr double kMaxTauRatio = 10.0;    // tau changes at most tenfold per step
+constexpr double kMinGrowth = 2.0;       // tau growth after a step that lowers |F_s|
 }  // namespace
 
 NewtonReport PseudoTransientSolver::Solve(NonlinearSystem& system, Eigen::VectorXd* u,
@@ -60,7 +61,10 @@ NewtonReport PseudoTransientSolver::Solve(NonlinearSystem& system, Eigen::Vector
       tau *= kRefusalCut;
       continue;
     }
-    tau *= std::clamp(norm / trial_norm, 1.0 / kMaxTauRatio, kMaxTauRatio);
+    // A step that lowers the residual at least doubles tau, so that a run of small
+    // improvements cannot hold tau (and the step) down near a stall.
+    const double ratio = norm / trial_norm;
+    tau *= std::clamp(ratio >= 1 ? std::max(ratio, kMinGrowth) : ratio, 1.0 / kMaxTauRatio, kMaxTauRatio);
     *u = u_trial;
     F = F_trial;
     F_s = fs.cwiseProduct(F);

@@ -11,9 +11,9 @@
 // NewtonOptions, and s_i = +1 where u_i moves along F_i at a stable equilibrium (a
 // body moves along the net force on it: dF/du is minus a stiffness) or -1 where it
 // moves against it. The pseudo time step grows by switched evolution relaxation,
-// tau <- tau |F_s|_old / |F_s|_new, so the iteration turns into Newton's method as
-// the residual falls; a step that raises the residual tenfold is refused and tau
-// cut by four.
+// tau <- tau |F_s|_old / |F_s|_new (at least doubling when the residual falls), so
+// the iteration turns into Newton's method as the residual falls; a step that raises
+// the residual tenfold is refused and tau cut by four.
 
 #include <Eigen/Core>
 
