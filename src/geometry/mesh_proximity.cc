@@ -187,6 +187,7 @@ MeshProximity::SmoothSurfacePoint MeshProximity::CalcSmoothSurface(const Closest
     S -= kShape * b[i] * h[i] * *N[i];
   }
   const Vector3 d = p - S;
+  r.p_MS = S;
   r.gap = r.n.dot(d);
   r.dgap_dp = r.n;
   if (!with_derivatives) return r;
@@ -219,6 +220,7 @@ MeshProximity::SmoothSurfacePoint MeshProximity::CalcSmoothSurface(const Closest
     dS_dQ -= kShape * *N[i] * (h[i] * db_dQ.row(i) + b[i] * N[i]->transpose());
   }
   r.dn_dp = (Matrix3::Identity() - r.n * r.n.transpose()) / m_norm * dm_dQ * dQ_dp;
+  r.dS_dp = dS_dQ * dQ_dp;
   // g = n . (P - S(Q(P))):  dg/dP = n^T (I - dS/dQ dQ/dP) + (P - S)^T dn/dP.
   r.dgap_dp = (r.n.transpose() * (Matrix3::Identity() - dS_dQ * dQ_dp) + d.transpose() * r.dn_dp).transpose();
   return r;

@@ -11,6 +11,10 @@ namespace {
 // A node whose last query found it farther outside than its pressure cut-off plus
 // this margin is not queried again until it has moved that far (m).
 constexpr double kCullingMargin = 1e-4;
+// Tangential distance beyond an open patch's boundary over which a node's force
+// fades out (m): the order of the articular edges' rounding (1 mm on kneesim's
+// implants) and of the meshes' edge lengths.
+constexpr double kBoundaryFade = 1e-3;
 
 }  // namespace
 
@@ -80,15 +84,35 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
     state->last_query_y_A[i] = y;
     state->last_query_distance[i] = cp.signed_distance;
     state->gap[i] = cp.signed_distance;
-    if (master_->IsBoundaryFeature(cp.triangle, cp.feature)) {
-      // Beyond the open patch: treat as far outside so it is re-queried when it moves.
-      state->last_query_distance[i] = std::abs(cp.signed_distance);
-      state->gap[i] = std::abs(cp.signed_distance);
-      continue;
-    }
-
     // Gap, normal and their derivatives on the smooth surface through the facets.
     const MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, with_stiffness);
+    // Beyond an open patch's boundary the gap is measured to the surface continued by
+    // its tangent plane at the boundary, and the node's force fades out with its
+    // tangential distance s beyond it, w = 1 - 3 x^2 + 2 x^3, x = s / kBoundaryFade:
+    // a node crossing the boundary (a femoral flank past the button's rim, the
+    // patella over the intercondylar notch) meets no jump in force.
+    double weight = 1.0;
+    Vector3 dweight_dy = Vector3::Zero();
+    if (master_->IsBoundaryFeature(cp.triangle, cp.feature)) {
+      const Vector3 r = y - surface.p_MS;
+      const Vector3 r_t = r - surface.gap * surface.n;
+      const double s = r_t.norm();
+      if (s >= kBoundaryFade) {
+        // Out of reach until it has moved s - kBoundaryFade (culling above).
+        state->last_query_distance[i] = s - kBoundaryFade + cutoff;
+        state->gap[i] = std::abs(cp.signed_distance);
+        continue;
+      }
+      const double x = s / kBoundaryFade;
+      weight = 1 - x * x * (3 - 2 * x);
+      if (with_stiffness && s > 0) {
+        // ds/dy = r_t^T (dr/dy - n dg/dy^T - g dn/dy) / s,  dr/dy = I - dS/dy.
+        const Matrix3 dr_t = Matrix3::Identity() - surface.dS_dp - surface.n * surface.dgap_dp.transpose() -
+                             surface.gap * surface.dn_dp;
+        const Vector3 ds_dy = dr_t.transpose() * r_t / s;
+        dweight_dy = (6 * x * (x - 1) / kBoundaryFade) * ds_dy;
+      }
+    }
     state->gap[i] = surface.gap;
     const double delta = -surface.gap;
     const PressureAndSlope law = normal_law.CalcPressure(delta, state->multiplier[i]);
@@ -96,14 +120,17 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
     const double a = node_area_[i];
     const Vector3& n = surface.n;
     const Matrix3& N_y = surface.dn_dp;
-    const double normal_force = law.pressure * a;
+    const double normal_force = weight * law.pressure * a;
     Vector3 f_A = normal_force * n;
-    state->pressure[i] = law.pressure;
+    state->pressure[i] = weight * law.pressure;
 
     Matrix3 K_A = Matrix3::Zero();
+    // dN/dy for N = w p a: a (w dp/ddelta ddelta/dy + p dw/dy), ddelta/dy = -dg/dy.
+    Vector3 dN_dy = Vector3::Zero();
     if (with_stiffness) {
-      // d(p a n)/dy = a n (dp/ddelta)(ddelta/dy) + p a dn/dy, ddelta/dy = -dg/dy.
-      K_A = -a * law.slope * n * surface.dgap_dp.transpose() + normal_force * N_y;
+      dN_dy = a * (-weight * law.slope * surface.dgap_dp + law.pressure * dweight_dy);
+      // d(N n)/dy = n dN/dy^T + N dn/dy.
+      K_A = n * dN_dy.transpose() + normal_force * N_y;
     }
     if (friction) {
       const Vector3 u = y - state->slip_anchor_A[i];
@@ -113,10 +140,10 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
       const FrictionLaw::Result fr = friction_law_.Calc(u_t, normal_force);
       f_A += fr.force;
       if (with_stiffness) {
-        // du_t/dy = I - n n^T - (un I + n u^T) dn/dy;  dN/dy = -a p' dg/dy^T.
+        // du_t/dy = I - n n^T - (un I + n u^T) dn/dy.
         const Matrix3 du_t = Matrix3::Identity() - n * n.transpose() -
                              (un * Matrix3::Identity() + n * u.transpose()) * N_y;
-        K_A += fr.d_force_d_slip * du_t - fr.d_force_d_normal * (a * law.slope) * surface.dgap_dp.transpose();
+        K_A += fr.d_force_d_slip * du_t + fr.d_force_d_normal * dN_dy.transpose();
       }
     }
 

@@ -95,6 +95,8 @@ class MeshProximity {
     Vector3 n = Vector3::UnitZ();        ///< unit smooth normal, M
     Matrix3 dn_dp = Matrix3::Zero();     ///< dn/dP, 1/m
     Vector3 dgap_dp = Vector3::UnitZ();  ///< dg/dP, dimensionless
+    Vector3 p_MS = Vector3::Zero();      ///< S, m
+    Matrix3 dS_dp = Matrix3::Zero();     ///< dS/dP, dimensionless
   };
   /// Evaluates the smooth surface at the closest point `closest` of the query point
   /// `p_MP` (Q moves with P along the face, along the edge, or not at all at a vertex).

@@ -16,8 +16,9 @@
 // with p from the NormalContactLaw and f_t from the FrictionLaw acting on the slip
 // of the node over A since the last committed configuration; the reaction -f_i acts
 // on A at the same point (Newton's third law, no spurious couple). Nodes whose closest
-// point lies on the boundary of an open master patch are beyond the patch and carry
-// nothing.
+// point lies on the boundary of an open master patch see the surface continued by its
+// tangent plane there, and their force fades out over 1 mm beyond it (so a node
+// crossing the boundary meets no jump).
 //
 // The model (MeshContactPair) is immutable; everything that changes (multipliers,
 // friction history, warm-start hints, per-node results) is in MeshContactState, so a
