@@ -120,7 +120,10 @@ const std::vector<Entry>& Entries() {
     v.push_back(Real("solver.moment_tolerance_Nm", [](KneeParameters& p) { return &p.solver.moment_tolerance; }, 1.0,
                      0, true, inf, "Newton: tolerance of every moment equation."));
     v.push_back(Integer("solver.max_iterations", [](KneeParameters& p) { return &p.solver.max_iterations; }, 1, 10000,
-                        "Newton: most iterations per solve."));
+                        "Newton (KINSOL): most iterations per solve before pseudo-transient continuation takes over."));
+    v.push_back(Integer("solver.continuation_iterations",
+                        [](KneeParameters& p) { return &p.solver.continuation_iterations; }, 1, 100000,
+                        "Pseudo-transient continuation: most iterations per solve."));
     v.push_back(Real("solver.initial_seating_mm", [](KneeParameters& p) { return &p.solver.initial_seating; },
                      kMillimetre, 0, true, 1, "First sample: initial overlap of the contacts (Newton needs contact stiffness)."));
     return v;

@@ -16,6 +16,8 @@ namespace kneesim {
 namespace {
 
 constexpr double kMaxScaledNewtonStep = 5.0;
+// Largest flexion step of the approach to a flexed first sample (ApproachFirstSample).
+constexpr double kApproachStep = 1.0 * units::kDegree;
 // Seating searches (SeatBodies): +-2 mm in 40 bisections (2 nm).
 constexpr double kSeatingRange = 2e-3;
 constexpr int kSeatingSteps = 40;
@@ -239,7 +241,10 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
         // direction; pseudo-transient continuation from the same start follows the
         // bodies' relaxation instead and ends in Newton's method.
         u = u0;
-        report = PseudoTransientSolver().Solve(equilibrium, &u, options, KneeEquilibrium::CalcFlowSigns());
+        PseudoTransientOptions continuation;
+        continuation.max_iterations = p.solver.continuation_iterations;
+        report = PseudoTransientSolver().Solve(equilibrium, &u, options, KneeEquilibrium::CalcFlowSigns(),
+                                               continuation);
         diag.newton_iterations += report.iterations;
         tried += "; then pseudo-transient continuation from the same start";
       }
@@ -314,10 +319,33 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
   return result;
 }
 
+void QuasiStaticCycleSolver::ApproachFirstSample(const LoadSample& first, KneeState* state) const {
+  // The model's reference is full extension (collateral calibration, patellar
+  // angles, seating). A cycle that starts flexed (stand up starts seated) is
+  // approached from there in steps of at most kApproachStep under the first
+  // sample's force, as the knee would be brought to its start pose; the steps are
+  // solved like samples but not reported.
+  const int steps = int(std::ceil(std::abs(first.flexion) / kApproachStep));
+  if (steps <= 1) return;
+  for (int k = 0; k < steps; ++k) {
+    LoadSample step = first;
+    step.flexion = first.flexion * double(k) / double(steps);
+    try {
+      SolveSample(0, step, false, state);
+    } catch (const NumericalError& e) {
+      std::ostringstream s;
+      s << "approach from full extension to the first sample's flexion " << first.flexion / units::kDegree
+        << " deg, step " << k << " of " << steps << " (" << step.flexion / units::kDegree << " deg): " << e.what();
+      throw NumericalError(s.str());
+    }
+  }
+}
+
 void QuasiStaticCycleSolver::SolveCycle(const LoadSeries& loads, KneeState* state,
                                         const std::function<void(const SampleResult&)>& on_sample,
                                         int first, int last) const {
   if (last < 0) last = int(loads.samples.size());
+  if (state->solved_samples == 0 && first < last) ApproachFirstSample(loads.samples[first], state);
   for (int i = first; i < last; ++i) {
     on_sample(SolveSample(i, loads.samples[i], loads.has_moments, state));
   }

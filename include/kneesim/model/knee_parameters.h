@@ -46,9 +46,19 @@ struct LoadSplitParameters {
   double mismatch_tolerance = 1.0;  ///< N, for iterations > 0
 };
 
+/// The knee's default normal law: the elastic foundation of the polyethylene below.
+/// (The augmented Lagrangian, rigid polyethylene, is the option "augmented-lagrangian";
+/// on kneesim's implant its Uzawa loop needs up to a dozen re-solves per sample,
+/// about 1.8 s per sample against 0.05 s, see the README's "Known problems".)
+inline NormalContactLaw MakeDefaultKneeContactLaw() {
+  NormalContactLaw law;
+  law.kind = ContactLawKind::kElasticFoundation;
+  return law;
+}
+
 /// Contact of the femoral component with the insert and the patellar button.
 struct ContactParameters {
-  NormalContactLaw law;  ///< default: augmented Lagrangian (rigid polyethylene)
+  NormalContactLaw law = MakeDefaultKneeContactLaw();  ///< default: elastic foundation
   FrictionLaw friction;  ///< Coulomb, mu = 0.05
   /// Polyethylene of the compliant laws: k = E(1-nu)/((1+nu)(1-2nu)h).
   double youngs_modulus = 600e6;  ///< E, Pa (UHMWPE, 0.5-1 GPa)
@@ -72,7 +82,11 @@ struct SolverParameters {
   /// N m, on every moment equation: 0.5 N mm, 1e-4 of the measured tibial moment
   /// ranges (Kutzner et al. 2010: -29 to +31 N m at 981 N BW).
   double moment_tolerance = 5e-4;
-  int max_iterations = 60;
+  /// Newton (KINSOL) iterations per solve before pseudo-transient continuation takes
+  /// over from the same start (solves that converge need 2-9 on kneesim's implant).
+  int max_iterations = 20;
+  /// Pseudo-transient continuation: most iterations per solve.
+  int continuation_iterations = 300;
   /// Initial overlap at the first sample (m): Newton needs contact stiffness.
   double initial_seating = 2e-5;
 };
