@@ -7,6 +7,7 @@ include(KneesimDependencies)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+add_subdirectory(bench)
 if(KNEESIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,6 +1,8 @@
 #include "kneesim/mechanics/mesh_contact.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 
 #include "kneesim/common/error.h"
@@ -15,6 +17,8 @@ constexpr double kCullingMargin = 1e-4;
 // fades out (m): the order of the articular edges' rounding (1 mm on kneesim's
 // implants) and of the meshes' edge lengths.
 constexpr double kBoundaryFade = 1e-3;
+// Edge of the cubes that group nodes into clusters for the broad phase (m).
+constexpr double kClusterCell = 4e-3;
 
 }  // namespace
 
@@ -35,6 +39,35 @@ MeshContactPair::MeshContactPair(std::shared_ptr<const MeshProximity> master_A,
   if (node_region_.empty()) node_region_.assign(p_BN_.size(), 0);
   KNEESIM_DEMAND(node_region_.size() == p_BN_.size());
   region_count_ = 1 + *std::max_element(node_region_.begin(), node_region_.end());
+
+  // Clusters: the nodes of each kClusterCell cube of B.
+  std::map<std::array<long, 3>, std::vector<int>> cells;
+  for (std::size_t i = 0; i < p_BN_.size(); ++i) {
+    const std::array<long, 3> key = {long(std::floor(p_BN_[i].x() / kClusterCell)),
+                                     long(std::floor(p_BN_[i].y() / kClusterCell)),
+                                     long(std::floor(p_BN_[i].z() / kClusterCell))};
+    cells[key].push_back(int(i));
+  }
+  cluster_offsets_.push_back(0);
+  for (const auto& [key, nodes] : cells) {
+    Vector3 centre = Vector3::Zero();
+    for (int i : nodes) centre += p_BN_[i];
+    centre /= double(nodes.size());
+    double radius = 0.0;
+    for (int i : nodes) radius = std::max(radius, (p_BN_[i] - centre).norm());
+    cluster_centre_B_.push_back(centre);
+    cluster_radius_.push_back(radius);
+    cluster_nodes_.insert(cluster_nodes_.end(), nodes.begin(), nodes.end());
+    cluster_offsets_.push_back(int(cluster_nodes_.size()));
+  }
+  const auto& master_vertices = master_->mesh().vertices;
+  Vector3 lo = master_vertices.front(), hi = master_vertices.front();
+  for (const Vector3& v : master_vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  master_box_centre_A_ = 0.5 * (lo + hi);
+  master_box_half_A_ = 0.5 * (hi - lo);
 }
 
 MeshContactState MeshContactPair::MakeState() const {
@@ -50,122 +83,153 @@ MeshContactState MeshContactPair::MakeState() const {
   s.gap.assign(n, 0.0);
   s.pressure.assign(n, 0.0);
   s.force_B_W.assign(n, Vector3::Zero());
+  s.cluster_far.assign(cluster_radius_.size(), 0);
   return s;
 }
 
 void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform& X_WB,
                                MeshContactState* state, PairWrench* pair,
                                bool with_stiffness) const {
-  const RigidTransform X_AB = X_WA.inverse() * X_WB;
-  const Matrix3 R_WA = X_WA.linear();
-  const Vector3 o_A = X_WA.translation(), o_B = X_WB.translation();
-  const bool al = normal_law_.kind == ContactLawKind::kAugmentedLagrangian;
-  NormalContactLaw normal_law = normal_law_;
-  normal_law.penalty *= state->penalty_scale;
-  const bool friction = state->has_committed && friction_law_.coefficient > 0;
+  NodeContext ctx;
+  ctx.X_WA = X_WA;
+  ctx.X_AB = X_WA.inverse() * X_WB;
+  ctx.R_WA = X_WA.linear();
+  ctx.o_A = X_WA.translation();
+  ctx.o_B = X_WB.translation();
+  ctx.al = normal_law_.kind == ContactLawKind::kAugmentedLagrangian;
+  ctx.normal_law = normal_law_;
+  ctx.normal_law.penalty *= state->penalty_scale;
+  ctx.friction = state->has_committed && friction_law_.coefficient > 0;
+  ctx.with_stiffness = with_stiffness;
+  const RigidTransform& X_AB = ctx.X_AB;
+  state->last_X_AB = X_AB;
+  // No node reaches farther out than this (m): its multiplier's share, the culling
+  // margin, the fade beyond an open boundary.
+  const double reach =
+      (ctx.al ? state->max_multiplier / ctx.normal_law.penalty : 0.0) + kCullingMargin + kBoundaryFade;
 
-  for (std::size_t i = 0; i < p_BN_.size(); ++i) {
-    const Vector3 y = X_AB * p_BN_[i];
-    state->y_A[i] = y;
-    state->pressure[i] = 0.0;
-    state->force_B_W[i].setZero();
-    state->slip_t_A[i].setZero();
-
-    // Culling: a node known to be outside by more than its cut-off stays outside
-    // while it has moved less than the difference.
-    const double cutoff = (al ? state->multiplier[i] / normal_law.penalty : 0.0) + kCullingMargin;
-    if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff &&
-        (y - state->last_query_y_A[i]).norm() < state->last_query_distance[i] - cutoff) {
-      state->gap[i] = state->last_query_distance[i];
+  for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
+    const Vector3 centre_A = X_AB * cluster_centre_B_[c];
+    const double box_distance =
+        ((centre_A - master_box_centre_A_).cwiseAbs() - master_box_half_A_).cwiseMax(0.0).norm();
+    if (box_distance - cluster_radius_[c] > reach) {
+      if (!state->cluster_far[c]) {  // clear what the last evaluation left
+        for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k) {
+          const int i = cluster_nodes_[k];
+          state->pressure[i] = 0.0;
+          state->force_B_W[i].setZero();
+          state->slip_t_A[i].setZero();
+        }
+        state->cluster_far[c] = 1;
+      }
       continue;
     }
-    const ClosestPoint cp = master_->FindClosestPoint(y, state->hint_triangle[i], &state->counters);
-    state->hint_triangle[i] = cp.triangle;
-    state->last_query_y_A[i] = y;
-    state->last_query_distance[i] = cp.signed_distance;
-    state->gap[i] = cp.signed_distance;
-    // Gap, normal and their derivatives on the smooth surface through the facets.
-    const MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, with_stiffness);
-    // Beyond an open patch's boundary the gap is measured to the surface continued by
-    // its tangent plane at the boundary, and the node's force fades out with its
-    // tangential distance s beyond it, w = 1 - 3 x^2 + 2 x^3, x = s / kBoundaryFade:
-    // a node crossing the boundary (a femoral flank past the button's rim, the
-    // patella over the intercondylar notch) meets no jump in force.
-    double weight = 1.0;
-    Vector3 dweight_dy = Vector3::Zero();
-    if (master_->IsBoundaryFeature(cp.triangle, cp.feature)) {
-      const Vector3 r = y - surface.p_MS;
-      const Vector3 r_t = r - surface.gap * surface.n;
-      const double s = r_t.norm();
-      if (s >= kBoundaryFade) {
-        // Out of reach until it has moved s - kBoundaryFade (culling above).
-        state->last_query_distance[i] = s - kBoundaryFade + cutoff;
-        state->gap[i] = std::abs(cp.signed_distance);
-        continue;
-      }
-      const double x = s / kBoundaryFade;
-      weight = 1 - x * x * (3 - 2 * x);
-      if (with_stiffness && s > 0) {
-        // ds/dy = r_t^T (dr/dy - n dg/dy^T - g dn/dy) / s,  dr/dy = I - dS/dy.
-        const Matrix3 dr_t = Matrix3::Identity() - surface.dS_dp - surface.n * surface.dgap_dp.transpose() -
-                             surface.gap * surface.dn_dp;
-        const Vector3 ds_dy = dr_t.transpose() * r_t / s;
-        dweight_dy = (6 * x * (x - 1) / kBoundaryFade) * ds_dy;
-      }
-    }
-    state->gap[i] = surface.gap;
-    const double delta = -surface.gap;
-    const PressureAndSlope law = normal_law.CalcPressure(delta, state->multiplier[i]);
-    if (law.pressure <= 0) continue;
-    const double a = node_area_[i];
-    const Vector3& n = surface.n;
-    const Matrix3& N_y = surface.dn_dp;
-    const double normal_force = weight * law.pressure * a;
-    Vector3 f_A = normal_force * n;
-    state->pressure[i] = weight * law.pressure;
+    state->cluster_far[c] = 0;
+    for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k) EvaluateNode(cluster_nodes_[k], ctx, state, pair);
+  }
+}
 
-    Matrix3 K_A = Matrix3::Zero();
-    // dN/dy for N = w p a: a (w dp/ddelta ddelta/dy + p dw/dy), ddelta/dy = -dg/dy.
-    Vector3 dN_dy = Vector3::Zero();
-    if (with_stiffness) {
-      dN_dy = a * (-weight * law.slope * surface.dgap_dp + law.pressure * dweight_dy);
-      // d(N n)/dy = n dN/dy^T + N dn/dy.
-      K_A = n * dN_dy.transpose() + normal_force * N_y;
-    }
-    if (friction) {
-      const Vector3 u = y - state->slip_anchor_A[i];
-      const double un = n.dot(u);
-      const Vector3 u_t = u - un * n;
-      state->slip_t_A[i] = u_t;
-      const FrictionLaw::Result fr = friction_law_.Calc(u_t, normal_force);
-      f_A += fr.force;
-      if (with_stiffness) {
-        // du_t/dy = I - n n^T - (un I + n u^T) dn/dy.
-        const Matrix3 du_t = Matrix3::Identity() - n * n.transpose() -
-                             (un * Matrix3::Identity() + n * u.transpose()) * N_y;
-        K_A += fr.d_force_d_slip * du_t + fr.d_force_d_normal * dN_dy.transpose();
-      }
-    }
+void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const {
+  const Vector3 y = ctx.X_AB * p_BN_[i];
+  state->y_A[i] = y;
+  state->pressure[i] = 0.0;
+  state->force_B_W[i].setZero();
+  state->slip_t_A[i].setZero();
 
-    const Vector3 f_W = R_WA * f_A;
-    state->force_B_W[i] = f_W;
-    const Vector3 x = X_WA * y;
-    if (with_stiffness) {
-      // The node force is f_W = R_WA f_A(y), y = R_WA^T (x - o_A): its variation is
-      // dtheta_A x f_W + K_W (dx - do_A - dtheta_A x (x - o_A)), K_W = R K_A R^T.
-      const Matrix3 K_W = R_WA * K_A * R_WA.transpose();
-      Matrix3x12 D;
-      D.block<3, 3>(0, 0) = -Skew(f_W) + K_W * Skew(x - o_A);
-      D.block<3, 3>(0, 3) = -K_W;
-      D.block<3, 3>(0, 6) = -K_W * Skew(x - o_B);
-      D.block<3, 3>(0, 9) = K_W;
-      pair->AddPointForce(o_A, o_B, x, ReactionPoint::kMovesWithB, x, f_W, D);
-    } else {
-      pair->wrench.segment<3>(0) -= (x - o_A).cross(f_W);
-      pair->wrench.segment<3>(3) -= f_W;
-      pair->wrench.segment<3>(6) += (x - o_B).cross(f_W);
-      pair->wrench.segment<3>(9) += f_W;
+  // Culling: a node known to be outside by more than its cut-off stays outside
+  // while it has moved less than the difference.
+  const double cutoff = (ctx.al ? state->multiplier[i] / ctx.normal_law.penalty : 0.0) + kCullingMargin;
+  if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff &&
+      (y - state->last_query_y_A[i]).norm() < state->last_query_distance[i] - cutoff) {
+    state->gap[i] = state->last_query_distance[i];
+    return;
+  }
+  const ClosestPoint cp = master_->FindClosestPoint(y, state->hint_triangle[i], &state->counters);
+  state->hint_triangle[i] = cp.triangle;
+  state->last_query_y_A[i] = y;
+  state->last_query_distance[i] = cp.signed_distance;
+  state->gap[i] = cp.signed_distance;
+  // Gap, normal and their derivatives on the smooth surface through the facets.
+  const MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, ctx.with_stiffness);
+  // Beyond an open patch's boundary the gap is measured to the surface continued by
+  // its tangent plane at the boundary, and the node's force fades out with its
+  // tangential distance s beyond it, w = 1 - 3 x^2 + 2 x^3, x = s / kBoundaryFade:
+  // a node crossing the boundary (a femoral flank past the button's rim, the
+  // patella over the intercondylar notch) meets no jump in force.
+  double weight = 1.0;
+  Vector3 dweight_dy = Vector3::Zero();
+  if (master_->IsBoundaryFeature(cp.triangle, cp.feature)) {
+    const Vector3 r = y - surface.p_MS;
+    const Vector3 r_t = r - surface.gap * surface.n;
+    const double s = r_t.norm();
+    if (s >= kBoundaryFade) {
+      // Out of reach until it has moved s - kBoundaryFade (culling above).
+      state->last_query_distance[i] = s - kBoundaryFade + cutoff;
+      state->gap[i] = std::abs(cp.signed_distance);
+      return;
     }
+    const double x = s / kBoundaryFade;
+    weight = 1 - x * x * (3 - 2 * x);
+    if (ctx.with_stiffness && s > 0) {
+      // ds/dy = r_t^T (dr/dy - n dg/dy^T - g dn/dy) / s,  dr/dy = I - dS/dy.
+      const Matrix3 dr_t = Matrix3::Identity() - surface.dS_dp - surface.n * surface.dgap_dp.transpose() -
+                           surface.gap * surface.dn_dp;
+      const Vector3 ds_dy = dr_t.transpose() * r_t / s;
+      dweight_dy = (6 * x * (x - 1) / kBoundaryFade) * ds_dy;
+    }
+  }
+  state->gap[i] = surface.gap;
+  const double delta = -surface.gap;
+  const PressureAndSlope law = ctx.normal_law.CalcPressure(delta, state->multiplier[i]);
+  if (law.pressure <= 0) return;
+  const double a = node_area_[i];
+  const Vector3& n = surface.n;
+  const Matrix3& N_y = surface.dn_dp;
+  const double normal_force = weight * law.pressure * a;
+  Vector3 f_A = normal_force * n;
+  state->pressure[i] = weight * law.pressure;
+
+  Matrix3 K_A = Matrix3::Zero();
+  // dN/dy for N = w p a: a (w dp/ddelta ddelta/dy + p dw/dy), ddelta/dy = -dg/dy.
+  Vector3 dN_dy = Vector3::Zero();
+  if (ctx.with_stiffness) {
+    dN_dy = a * (-weight * law.slope * surface.dgap_dp + law.pressure * dweight_dy);
+    // d(N n)/dy = n dN/dy^T + N dn/dy.
+    K_A = n * dN_dy.transpose() + normal_force * N_y;
+  }
+  if (ctx.friction) {
+    const Vector3 u = y - state->slip_anchor_A[i];
+    const double un = n.dot(u);
+    const Vector3 u_t = u - un * n;
+    state->slip_t_A[i] = u_t;
+    const FrictionLaw::Result fr = friction_law_.Calc(u_t, normal_force);
+    f_A += fr.force;
+    if (ctx.with_stiffness) {
+      // du_t/dy = I - n n^T - (un I + n u^T) dn/dy.
+      const Matrix3 du_t = Matrix3::Identity() - n * n.transpose() -
+                           (un * Matrix3::Identity() + n * u.transpose()) * N_y;
+      K_A += fr.d_force_d_slip * du_t + fr.d_force_d_normal * dN_dy.transpose();
+    }
+  }
+
+  const Vector3 f_W = ctx.R_WA * f_A;
+  state->force_B_W[i] = f_W;
+  const Vector3 x = ctx.X_WA * y;
+  if (ctx.with_stiffness) {
+    // The node force is f_W = ctx.R_WA f_A(y), y = ctx.R_WA^T (x - ctx.o_A): its variation is
+    // dtheta_A x f_W + K_W (dx - dctx.o_A - dtheta_A x (x - ctx.o_A)), K_W = R K_A R^T.
+    const Matrix3 K_W = ctx.R_WA * K_A * ctx.R_WA.transpose();
+    Matrix3x12 D;
+    D.block<3, 3>(0, 0) = -Skew(f_W) + K_W * Skew(x - ctx.o_A);
+    D.block<3, 3>(0, 3) = -K_W;
+    D.block<3, 3>(0, 6) = -K_W * Skew(x - ctx.o_B);
+    D.block<3, 3>(0, 9) = K_W;
+    pair->AddPointForce(ctx.o_A, ctx.o_B, x, ReactionPoint::kMovesWithB, x, f_W, D);
+  } else {
+    pair->wrench.segment<3>(0) -= (x - ctx.o_A).cross(f_W);
+    pair->wrench.segment<3>(3) -= f_W;
+    pair->wrench.segment<3>(6) += (x - ctx.o_B).cross(f_W);
+    pair->wrench.segment<3>(9) += f_W;
   }
 }
 
@@ -203,11 +267,18 @@ double MeshContactPair::UpdateMultipliers(MeshContactState* state) const {
   if (normal_law_.kind != ContactLawKind::kAugmentedLagrangian) return max_delta;
   // Uzawa: the new multiplier is the pressure the node carried.
   state->multiplier = state->pressure;
+  state->max_multiplier = *std::max_element(state->multiplier.begin(), state->multiplier.end());
   state->penalty_scale = std::min(state->penalty_scale * normal_law_.penalty_growth, normal_law_.max_penalty_growth);
   return max_delta;
 }
 
 void MeshContactPair::CommitConfiguration(MeshContactState* state) const {
+  for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
+    if (!state->cluster_far[c]) continue;
+    // Skipped nodes were not placed at the last evaluation: place them now.
+    for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k)
+      state->y_A[cluster_nodes_[k]] = state->last_X_AB * p_BN_[cluster_nodes_[k]];
+  }
   for (std::size_t i = 0; i < p_BN_.size(); ++i) {
     const bool stuck = state->has_committed && state->pressure[i] > 0;
     state->slip_anchor_A[i] = state->y_A[i] - (stuck ? friction_law_.RetainSlip(state->slip_t_A[i]) : Vector3::Zero());

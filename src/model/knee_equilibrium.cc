@@ -65,6 +65,7 @@ void KneeEquilibrium::CalcScales(Eigen::VectorXd* u_scale, Eigen::VectorXd* f_sc
 }
 
 void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, KneeForces* forces) {
+  stiffness_u_.resize(0);  // the workspace no longer belongs to an earlier point
   const KneeConfiguration q = ConfigurationOf(u);
   const RigidTransform X_GF =
       MakeRigidTransform(KneeModel::CalcFemurRotation(q.flexion, q.phi, q.psi), model_.p_GC());
@@ -188,7 +189,10 @@ Eigen::VectorXd KneeEquilibrium::CalcFlowSigns() {
 }
 
 bool KneeEquilibrium::CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F) {
-  Evaluate(u, false, nullptr);
+  // With the stiffness: Newton asks for the Jacobian at the accepted trial point,
+  // which is nearly always the last residual's point (see CalcJacobian).
+  Evaluate(u, true, nullptr);
+  stiffness_u_ = u;
   const Vector3 m_F = wrench_.segment<3>(0);
   const Vector3 a = RotZ(u(kPsi)) * Vector3::UnitY();
   F->resize(kSize);
@@ -202,7 +206,10 @@ bool KneeEquilibrium::CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F)
 }
 
 bool KneeEquilibrium::CalcJacobian(const Eigen::VectorXd& u, Eigen::MatrixXd* J) {
-  Evaluate(u, true, nullptr);
+  if (stiffness_u_.size() != u.size() || stiffness_u_ != u) {
+    Evaluate(u, true, nullptr);
+    stiffness_u_ = u;
+  }
   // Body displacements per unknown: J_q (18 x 12).
   Eigen::Matrix<double, 18, kSize> J_q = Eigen::Matrix<double, 18, kSize>::Zero();
   const Vector3 z = Vector3::UnitZ();

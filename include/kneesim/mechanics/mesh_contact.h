@@ -54,6 +54,9 @@ struct MeshContactState {
   std::vector<Vector3> last_query_y_A;       ///< node position in A at the last query, m
   std::vector<double> multiplier;            ///< augmented-Lagrangian lambda_i, Pa
   double penalty_scale = 1.0;                ///< k_pen / initial k_pen in this sample's updates
+  double max_multiplier = 0.0;               ///< max_i lambda_i, Pa (bounds every node's reach)
+  std::vector<char> cluster_far;             ///< per node cluster: skipped at the last evaluation
+  RigidTransform last_X_AB = RigidTransform::Identity();  ///< pose of B in A at the last evaluation
   std::vector<Vector3> slip_anchor_A;        ///< friction slip is measured from here, A, m
   bool has_committed = false;                ///< false: no slip history yet (no friction)
   // Results of the last evaluation, per node:
@@ -110,6 +113,16 @@ class MeshContactPair {
   void CommitConfiguration(MeshContactState* state) const;
 
  private:
+  // What every node's evaluation shares.
+  struct NodeContext {
+    RigidTransform X_WA, X_AB;
+    Matrix3 R_WA;
+    Vector3 o_A, o_B;
+    bool al = false, friction = false, with_stiffness = false;
+    NormalContactLaw normal_law;  // with this sample's penalty
+  };
+  void EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const;
+
   std::shared_ptr<const MeshProximity> master_;
   std::vector<Vector3> p_BN_;      // node positions in B, m
   std::vector<double> node_area_;  // m^2
@@ -117,6 +130,13 @@ class MeshContactPair {
   int region_count_ = 1;
   NormalContactLaw normal_law_;
   FrictionLaw friction_law_;
+  // Broad phase: nodes in clusters (CSR) with bounding spheres in B, and the master's
+  // bounding box in A; a cluster whose sphere is farther from the box than any
+  // node's reach is skipped as a whole.
+  std::vector<Vector3> cluster_centre_B_;
+  std::vector<double> cluster_radius_;
+  std::vector<int> cluster_offsets_, cluster_nodes_;
+  Vector3 master_box_centre_A_ = Vector3::Zero(), master_box_half_A_ = Vector3::Zero();
 };
 
 }  // namespace kneesim

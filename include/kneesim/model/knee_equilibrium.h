@@ -90,6 +90,7 @@ class KneeEquilibrium : public NonlinearSystem {
   Eigen::Matrix<double, 18, 1> dW_dTq_;
   Eigen::Matrix<double, 1, 18> d_tendon_tension_;
   double tendon_tension_ = 0.0;
+  Eigen::VectorXd stiffness_u_;  // the point of the last evaluation with stiffness, or empty
 };
 
 }  // namespace kneesim

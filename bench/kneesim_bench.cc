@@ -1,0 +1,127 @@
+// kneesim's benchmark (not a test): prints what one contact evaluation costs on the
+// built-in implant and on the Grand Challenge 6 meshes at the first sample of the knee
+// bend, and what a whole knee-bend cycle costs. Compare ratios within one run: the
+// machines are shared.
+//
+//   ./build/kneesim_bench            contact evaluations and one knee-bend cycle
+//   ./build/kneesim_bench --contact  contact evaluations only
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "kneesim/implant/implant_description_io.h"
+#include "kneesim/implant/opensim_implant_import.h"
+#include "kneesim/loads/load_series_reader.h"
+#include "kneesim/math/rotation.h"
+#include "kneesim/model/knee_model.h"
+#include "kneesim/solvers/quasi_static_cycle.h"
+
+namespace kneesim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+// Repeats `f` for at least `min_seconds`; returns seconds per call.
+double TimePerCall(const std::function<void()>& f, double min_seconds = 1.0) {
+  f();  // warm
+  long calls = 0;
+  const auto start = Clock::now();
+  do {
+    f();
+    ++calls;
+  } while (Seconds(start) < min_seconds);
+  return Seconds(start) / double(calls);
+}
+
+void BenchContact(const std::string& name, const ImplantDescription& implant, const LoadSeries& loads) {
+  const KneeModel model(implant, KneeParameters{});
+  const QuasiStaticCycleSolver solver(model);
+  KneeState state = solver.MakeInitialState();
+  solver.SolveSample(0, loads.samples[0], false, &state);  // seated at the first sample
+  const RigidTransform X_GF = MakeRigidTransform(
+      KneeModel::CalcFemurRotation(state.q.flexion, state.q.phi, state.q.psi), model.p_GC());
+  const RigidTransform X_GI = MakeRigidTransform(Matrix3::Identity(), state.q.p_GI);
+  PairWrench pair;
+  struct Row {
+    const char* what;
+    const MeshContactPair* contact;
+    MeshContactState* contact_state;
+    RigidTransform X_WA, X_WB;
+  } rows[] = {{"tibio-femoral", &model.tibiofemoral_contact(), &state.tibiofemoral, X_GF, X_GI},
+              {"patello-femoral", &model.patellofemoral_contact(), &state.patellofemoral, state.q.X_GP, X_GF}};
+  for (Row& r : rows) {
+    int active = 0;
+    for (double p : r.contact_state->pressure) active += p > 0;
+    for (bool stiffness : {false, true}) {
+      r.contact_state->counters = {};
+      long calls = 0;
+      const double t = TimePerCall([&] {
+        pair.SetZero();
+        r.contact->Evaluate(r.X_WA, r.X_WB, r.contact_state, &pair, stiffness);
+        ++calls;
+      });
+      const ProximityCounters& c = r.contact_state->counters;
+      std::printf("%-18s %-16s %-9s nodes %6d active %5d  %8.0f evaluations/s  %7.1f us/evaluation  "
+                  "queries/evaluation: local %.0f, walk steps %.0f, global %.2f\n",
+                  name.c_str(), r.what, stiffness ? "+tangent" : "forces", r.contact->node_count(), active, 1.0 / t,
+                  1e6 * t, double(c.local_queries) / calls, double(c.walk_steps) / calls,
+                  double(c.global_queries) / calls);
+    }
+  }
+}
+
+void BenchCycle(const std::string& name, const ImplantDescription& implant, const LoadSeries& loads) {
+  const KneeModel model(implant, KneeParameters{});
+  const QuasiStaticCycleSolver solver(model);
+  KneeState state = solver.MakeInitialState();
+  int samples = 0;
+  long iterations = 0;
+  const auto start = Clock::now();
+  try {
+    solver.SolveCycle(loads, &state, [&](const SampleResult& r) {
+      ++samples;
+      iterations += r.diagnostics.newton_iterations;
+    });
+  } catch (const std::exception& e) {
+    std::printf("%s knee bend stopped: %s\n", name.c_str(), e.what());
+  }
+  const double t = Seconds(start);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("%-18s knee bend: %d/%zu samples in %.2f s = %.1f samples/s, %.1f Newton iterations per sample, "
+              "peak resident memory %.0f MB\n",
+              name.c_str(), samples, loads.samples.size(), t, samples / t, double(iterations) / std::max(1, samples),
+              usage.ru_maxrss / 1024.0);
+}
+
+}  // namespace
+}  // namespace kneesim
+
+int main(int argc, char** argv) {
+  using namespace kneesim;
+  const bool contact_only = argc > 1 && std::strcmp(argv[1], "--contact") == 0;
+  const std::filesystem::path root(KNEESIM_SOURCE_DIR);
+  const std::filesystem::path gc6 = std::filesystem::path(KNEESIM_SHARED_DIR) / "implants" / "gc6-dm";
+  try {
+    const LoadSeries loads = ReadLoadSeries(root / "loads" / "knee_bend.csv", LoadReadOptions{});
+    const ImplantDescription uc = ReadImplantDescription(root / "meshes" / "kneesim-uc-size4" / "implant.toml");
+    BenchContact("kneesim-uc-size4", uc, loads);
+    const bool have_gc6 = std::filesystem::is_directory(gc6);
+    if (have_gc6) BenchContact("gc6-dm", LoadGc6DmImplant(gc6), loads);
+    else std::printf("gc6-dm: %s absent, skipped\n", gc6.string().c_str());
+    if (contact_only) return 0;
+    BenchCycle("kneesim-uc-size4", uc, loads);
+    if (have_gc6) BenchCycle("gc6-dm", LoadGc6DmImplant(gc6), loads);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kneesim_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
