@@ -30,6 +30,7 @@ add_executable(kneesim_tests
   apps/bad_input_catalogue_test.cc
   config/configuration_test.cc
   workflow/knee_validation_test.cc
+  workflow/simulation_run_test.cc
 )
 target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_warnings Catch2::Catch2)
 target_compile_definitions(kneesim_tests PRIVATE

@@ -27,7 +27,6 @@ const char* const kColumns[] = {
     "pt_force_N", "quad_force_N", "mcl_force_N", "lcl_force_N", "collateral_x_N",
     "collateral_y_N", "collateral_z_N",
     "iterations", "multiplier_updates", "split_iterations", "residual", "max_penetration_mm",
-    "sample_time_ms",
     "R_FP_11", "R_FP_12", "R_FP_13", "R_FP_21", "R_FP_22", "R_FP_23", "R_FP_31", "R_FP_32", "R_FP_33",
     "p_FP_x_mm", "p_FP_y_mm", "p_FP_z_mm",
     "R_GF_11", "R_GF_12", "R_GF_13", "R_GF_21", "R_GF_22", "R_GF_23", "R_GF_31", "R_GF_32", "R_GF_33",
@@ -67,7 +66,7 @@ std::vector<double> CalcResultRow(const SampleResult& r) {
       collateral.x(), collateral.y(), collateral.z(),
       double(r.diagnostics.newton_iterations), double(r.diagnostics.multiplier_updates),
       double(r.diagnostics.split_iterations), r.diagnostics.residual,
-      r.diagnostics.max_penetration * kMm, r.diagnostics.wall_time * 1e3});
+      r.diagnostics.max_penetration * kMm});
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) v.push_back(k.R_FP(i, j));
   for (int i = 0; i < 3; ++i) v.push_back(k.p_FP(i) * kMm);

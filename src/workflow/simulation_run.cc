@@ -1,5 +1,6 @@
 #include "kneesim/workflow/simulation_run.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "kneesim/common/error.h"
@@ -77,7 +78,11 @@ RunOutcome RunSimulation(const RunRequest& request) {
   summary_json["complete"] = outcome.complete;
   if (!outcome.complete) summary_json["error"] = outcome.error;
   summary_json["samples_solved"] = outcome.samples_solved;
+  // Times live here only, so that results.csv is byte-identical between runs.
   summary_json["wall_time_s"] = outcome.wall_time_s;
+  double slowest_sample_s = 0.0;
+  for (const SampleResult& r : results) slowest_sample_s = std::max(slowest_sample_s, r.diagnostics.wall_time);
+  summary_json["slowest_sample_s"] = slowest_sample_s;
   summary_json["results"] = ToJson(outcome.summary);
   WriteFileAtomically(summary_path, summary_json.dump(2) + "\n");
   return outcome;
