@@ -3,6 +3,8 @@ add_executable(kneesim_cli
   main.cc
   resources.cc
   run_command.cc
+  run_options.cc
+  sweep_command.cc
   parameters_command.cc
   mesh_info_command.cc
   loads_check_command.cc

@@ -22,6 +22,8 @@ struct CommandExit {
 
 /// `kneesim run`: one activity cycle into a results folder (apps/run_command.cc).
 void AddRunCommand(CLI::App& app);
+/// `kneesim sweep`: parameter sweeps and their merge (apps/sweep_command.cc).
+void AddSweepCommand(CLI::App& app);
 /// `kneesim parameters`: all model parameters as a configuration file.
 void AddParametersCommand(CLI::App& app);
 /// `kneesim mesh-info FILE [--unit mm|m]`: mesh statistics and problems.

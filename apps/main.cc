@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(KNEESIM_VERSION));
   AddRunCommand(app);
+  AddSweepCommand(app);
   AddParametersCommand(app);
   AddMeshInfoCommand(app);
   AddLoadsCheckCommand(app);

@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "run_options.h"
 #include "kneesim/common/error.h"
 #include "kneesim/common/units.h"
 #include "kneesim/config/configuration.h"
@@ -26,19 +27,6 @@
 namespace kneesim::app {
 namespace {
 
-struct RunOptions {
-  std::string activity = "knee-bend";
-  std::string loads;
-  std::string implant = "kneesim-uc-size4";
-  std::string config;
-  std::vector<std::string> sets;
-  std::string out;
-  double body_weight_N = units::kReferenceBodyWeight;
-  std::string side = "right";
-  std::string force_on = "femur";
-  bool quiet = false;
-};
-
 void PrintProgress(const SampleResult& r, int done, int total, double elapsed_s) {
   const double eta = done > 0 ? elapsed_s / done * (total - done) : 0.0;
   std::fprintf(stderr, "\r  sample %d/%d  flexion %6.1f deg  PF %7.1f N  %4.1f s left   ", done, total,
@@ -47,32 +35,7 @@ void PrintProgress(const SampleResult& r, int done, int total, double elapsed_s)
 }
 
 void Run(const RunOptions& o) {
-  RunRequest request;
-  // Loads: a file, or the shipped reconstruction of an activity.
-  LoadReadOptions read;
-  read.body_weight_N = o.body_weight_N;
-  read.side = ParseKneeSide(o.side, "--side");
-  read.force_acts_on = ParseForceActsOn(o.force_on, "--force-on");
-  std::filesystem::path loads_path;
-  if (!o.loads.empty()) {
-    loads_path = o.loads;
-    request.activity = "file";
-  } else {
-    const Activity activity = ParseActivity(o.activity, "--activity");
-    loads_path = DataDir() / "loads" / ReconstructedFileName(activity);
-    request.activity = ToString(activity);
-  }
-  request.loads = ReadLoadSeries(loads_path, read);
-  request.inputs.push_back({"loads", loads_path.string()});
-
-  request.implant = ResolveImplant(o.implant, &request.inputs);
-
-  if (!o.config.empty()) {
-    ApplyConfigurationFile(o.config, &request.parameters);
-    request.inputs.push_back({"configuration", o.config});
-  }
-  for (const std::string& set : o.sets) ApplyOverride(set, "--set", &request.parameters);
-
+  RunRequest request = BuildRunRequest(o);
   request.output_dir = o.out.empty() ? std::filesystem::path("results") / request.activity : std::filesystem::path(o.out);
   const bool show_progress = !o.quiet && isatty(STDERR_FILENO);
   std::cerr << "kneesim run: " << request.activity << " (" << request.loads.samples.size()
@@ -116,25 +79,8 @@ void AddRunCommand(CLI::App& app) {
   CLI::App* run = app.add_subcommand(
       "run", "Simulate one activity cycle and write results.csv and summary.json. With no options: "
              "the knee bend on the built-in implant kneesim-uc-size4.");
-  CLI::Option* activity =
-      run->add_option("--activity", options->activity, "knee-bend, sit-down or stand-up (shipped reconstructions)")
-          ->capture_default_str();
-  CLI::Option* loads =
-      run->add_option("--loads", options->loads, "a load file instead of an activity (see README, Load files)");
-  activity->excludes(loads);  // one source of loads: naming both is a contradiction
-  run->add_option("--implant", options->implant,
-                  "kneesim-uc-size3|4|5 (committed), generated:SIZE (built now), gc6 (../shared "
-                  "Grand Challenge 6 implant), or an implant.toml")
-      ->capture_default_str();
-  run->add_option("--config", options->config, "model configuration file (TOML; `kneesim parameters` prints a complete one)");
-  run->add_option("--set", options->sets, "override a parameter: KEY=VALUE (repeatable)");
+  AddRunOptions(run, options);
   run->add_option("--out", options->out, "results folder (default results/ACTIVITY)");
-  run->add_option("--body-weight-N", options->body_weight_N, "body weight for %BW load columns")
-      ->capture_default_str();
-  run->add_option("--side", options->side, "knee side of the load file: right or left")->capture_default_str();
-  run->add_option("--force-on", options->force_on, "the load file's forces act on the femur or the tibia")
-      ->capture_default_str();
-  run->add_flag("--quiet", options->quiet, "no progress display");
   run->callback([options] { Run(*options); });
 }
 

@@ -5,6 +5,8 @@
 //
 //   ./build/kneesim_bench            contact evaluations and one knee-bend cycle
 //   ./build/kneesim_bench --contact  contact evaluations only
+//   ./build/kneesim_bench --sweep    the published 3 x 7 sweep (tendon stiffness x patella
+//                                    height, knee bend) with 1 and 2 workers
 #include <sys/resource.h>
 
 #include <chrono>
@@ -20,6 +22,7 @@
 #include "kneesim/math/rotation.h"
 #include "kneesim/model/knee_model.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
+#include "kneesim/workflow/parameter_sweep.h"
 
 namespace kneesim {
 namespace {
@@ -101,17 +104,49 @@ void BenchCycle(const std::string& name, const ImplantDescription& implant, cons
               usage.ru_maxrss / 1024.0);
 }
 
+void BenchSweep(const ImplantDescription& implant, const LoadSeries& loads) {
+  const std::vector<SweepCase> cases =
+      MakeGridCases({ParseSweepAxis("patellar_tendon.stiffness_N_per_mm=300,500,1000", "bench"),
+                     ParseSweepAxis("patella.height_offset_mm=-6:2:6", "bench")});
+  double one_worker_s = 0.0;
+  for (int workers : {1, 2}) {
+    SweepRequest request;
+    request.base.implant = implant;
+    request.base.loads = loads;
+    request.base.activity = "knee-bend";
+    request.cases = cases;
+    request.workers = workers;
+    request.output_dir = std::filesystem::temp_directory_path() / ("kneesim-bench-sweep-" + std::to_string(workers));
+    std::filesystem::remove_all(request.output_dir);
+    const auto start = Clock::now();
+    const auto results = RunSweep(request);
+    const double t = Seconds(start);
+    int complete = 0;
+    for (const SweepCaseResult& r : results) complete += r.status == "complete";
+    if (workers == 1) one_worker_s = t;
+    std::printf("sweep 3 x 7, %d worker%s: %d/%zu cases complete in %.1f s = %.2f s per case, speed-up %.2f\n",
+                workers, workers > 1 ? "s" : "", complete, results.size(), t, t / results.size(),
+                one_worker_s / t);
+    std::filesystem::remove_all(request.output_dir);
+  }
+}
+
 }  // namespace
 }  // namespace kneesim
 
 int main(int argc, char** argv) {
   using namespace kneesim;
   const bool contact_only = argc > 1 && std::strcmp(argv[1], "--contact") == 0;
+  const bool sweep = argc > 1 && std::strcmp(argv[1], "--sweep") == 0;
   const std::filesystem::path root(KNEESIM_SOURCE_DIR);
   const std::filesystem::path gc6 = std::filesystem::path(KNEESIM_SHARED_DIR) / "implants" / "gc6-dm";
   try {
     const LoadSeries loads = ReadLoadSeries(root / "loads" / "knee_bend.csv", LoadReadOptions{});
     const ImplantDescription uc = ReadImplantDescription(root / "meshes" / "kneesim-uc-size4" / "implant.toml");
+    if (sweep) {
+      BenchSweep(uc, loads);
+      return 0;
+    }
     BenchContact("kneesim-uc-size4", uc, loads);
     const bool have_gc6 = std::filesystem::is_directory(gc6);
     if (have_gc6) BenchContact("gc6-dm", LoadGc6DmImplant(gc6), loads);

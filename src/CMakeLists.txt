@@ -53,6 +53,7 @@ add_library(kneesim
   config/configuration.cc
   # workflow: whole runs (results folders)
   workflow/simulation_run.cc
+  workflow/parameter_sweep.cc
 )
 add_library(kneesim::kneesim ALIAS kneesim)
 target_include_directories(kneesim PUBLIC

@@ -1,0 +1,62 @@
+// The options `kneesim run` and `kneesim sweep` share.
+#include "run_options.h"
+
+#include "kneesim/config/configuration.h"
+#include "kneesim/loads/activity_reconstruction.h"
+#include "kneesim/loads/load_series_reader.h"
+#include "resources.h"
+
+namespace kneesim::app {
+
+void AddRunOptions(CLI::App* command, const std::shared_ptr<RunOptions>& options) {
+  CLI::Option* activity =
+      command->add_option("--activity", options->activity, "knee-bend, sit-down or stand-up (shipped reconstructions)")
+          ->capture_default_str();
+  CLI::Option* loads =
+      command->add_option("--loads", options->loads, "a load file instead of an activity (see README, Load files)");
+  activity->excludes(loads);  // one source of loads: naming both is a contradiction
+  command->add_option("--implant", options->implant,
+                      "kneesim-uc-size3|4|5 (committed), generated:SIZE (built now), gc6 (../shared "
+                      "Grand Challenge 6 implant), or an implant.toml")
+      ->capture_default_str();
+  command->add_option("--config", options->config, "model configuration file (TOML; `kneesim parameters` prints a complete one)");
+  command->add_option("--set", options->sets, "override a parameter: KEY=VALUE (repeatable)");
+  command->add_option("--body-weight-N", options->body_weight_N, "body weight for %BW load columns")
+      ->capture_default_str();
+  command->add_option("--side", options->side, "knee side of the load file: right or left")->capture_default_str();
+  command->add_option("--force-on", options->force_on, "the load file's forces act on the femur or the tibia")
+      ->capture_default_str();
+  command->add_flag("--quiet", options->quiet, "no progress display");
+}
+
+RunRequest BuildRunRequest(const RunOptions& o) {
+  RunRequest request;
+  // Loads: a file, or the shipped reconstruction of an activity.
+  LoadReadOptions read;
+  read.body_weight_N = o.body_weight_N;
+  read.side = ParseKneeSide(o.side, "--side");
+  read.force_acts_on = ParseForceActsOn(o.force_on, "--force-on");
+  std::filesystem::path loads_path;
+  if (!o.loads.empty()) {
+    loads_path = o.loads;
+    request.activity = "file";
+  } else {
+    const Activity activity = ParseActivity(o.activity, "--activity");
+    loads_path = DataDir() / "loads" / ReconstructedFileName(activity);
+    request.activity = ToString(activity);
+  }
+  request.loads = ReadLoadSeries(loads_path, read);
+  request.inputs.push_back({"loads", loads_path.string()});
+
+  request.implant = ResolveImplant(o.implant, &request.inputs);
+
+  if (!o.config.empty()) {
+    ApplyConfigurationFile(o.config, &request.parameters);
+    request.inputs.push_back({"configuration", o.config});
+  }
+  for (const std::string& set : o.sets) ApplyOverride(set, "--set", &request.parameters);
+
+  return request;
+}
+
+}  // namespace kneesim::app
