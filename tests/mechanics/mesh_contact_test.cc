@@ -76,6 +76,91 @@ TEST_CASE("Sphere on an elastic foundation: force against depth matches the clos
   CHECK(fine < 0.02);
 }
 
+namespace {
+// A shaft of radius R1 about the x axis in a cup of radius R2 = R1 + c on the same
+// axis, the shaft lowered by e; elastic foundation p = k delta along the shaft's
+// radius. A cup point at angle theta is d(theta) = sqrt(R2^2 - 2 e R2 cos theta + e^2)
+// from the lowered axis, so delta = R1 - d > 0 for |theta| < theta0,
+// cos theta0 = (R2^2 + e^2 - R1^2) / (2 e R2), and the load per length is
+// W / L = int k delta (R2 cos theta - e) / d R2 dtheta (evaluated by quadrature).
+struct ConformingCylinders {
+  double R1 = 0.02, c = 1e-4, e = 1.6e-4, length = 0.01;
+  double R2() const { return R1 + c; }
+  double ContactHalfAngle() const { return std::acos((R2() * R2() + e * e - R1 * R1) / (2 * e * R2())); }
+  double Penetration(double theta) const {
+    return R1 - std::sqrt(R2() * R2() - 2 * e * R2() * std::cos(theta) + e * e);
+  }
+  double LoadPerLength(double k) const {
+    const int n = 200000;
+    const double t0 = ContactHalfAngle(), h = 2 * t0 / n;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double t = -t0 + (i + 0.5) * h;
+      const double d = R1 - Penetration(t);
+      sum += k * Penetration(t) * (R2() * std::cos(t) - e) / d * R2() * h;
+    }
+    return sum;
+  }
+};
+
+struct CylinderContactErrors {
+  double force = 0.0;           // relative error of the total load
+  double pressure = 0.0;        // largest node pressure error / peak pressure
+  double half_angle_deg = 0.0;  // |extent of the loaded nodes - theta0|
+};
+
+CylinderContactErrors CylinderContactError(int cup_cells) {
+  const ConformingCylinders g;
+  const double half_angle = 80 * M_PI / 180;
+  const auto shaft = std::make_shared<MeshProximity>(
+      test::MakeLowerCylinderPatch(g.R1, 85 * M_PI / 180, 1.4 * g.length, 400, 14, /*towards_axis=*/false));
+  const MeshContactPair pair(shaft, test::MakeLowerCylinderPatch(g.R2(), half_angle, g.length, cup_cells, 10, true),
+                             FoundationLaw(), FrictionLaw{});
+  MeshContactState state = pair.MakeState();
+  PairWrench wrench;
+  pair.Evaluate(Pose(Matrix3::Identity(), Vector3(0, 0, -g.e)), RigidTransform::Identity(), &state, &wrench, false);
+  const double k = TestFoundationStiffness();
+  CylinderContactErrors errors;
+  const double expected = g.LoadPerLength(k) * g.length;
+  errors.force = std::abs(-wrench.wrench(11) - expected) / expected;  // the cup is pushed down
+  double extent = 0.0;
+  const double peak = k * g.Penetration(0);
+  for (std::size_t i = 0; i < state.pressure.size(); ++i) {
+    const Vector3& p = pair.node_positions_B()[i];
+    const double theta = std::atan2(p.y(), -p.z());
+    const double exact = std::max(0.0, k * g.Penetration(theta));
+    errors.pressure = std::max(errors.pressure, std::abs(state.pressure[i] - exact) / peak);
+    if (state.pressure[i] > 0) extent = std::max(extent, std::abs(theta));
+  }
+  errors.half_angle_deg = std::abs(extent - g.ContactHalfAngle()) * 180 / M_PI;
+  return errors;
+}
+}  // namespace
+
+TEST_CASE("Conforming cylinder in a cup: load, pressure distribution and contact width match the elastic "
+          "foundation",
+          "[mechanics][contact]") {
+  // 0.1 mm clearance, 0.16 mm lowering: contact over +-51.1 deg (a 31 mm wide band),
+  // 21 MPa at the bottom. The cup's nodes are 4, 2 and 1 deg apart, so the loaded
+  // band's edge is found to within one node spacing, and the lumped areas at that
+  // edge set the load error, which must shrink with the spacing. The shaft (the
+  // master, 0.43 deg facets) is smooth through its Phong surface, so each node's
+  // pressure must match k delta(theta) closely.
+  const CylinderContactErrors coarse = CylinderContactError(40), medium = CylinderContactError(80),
+                              fine = CylinderContactError(160);
+  INFO("force errors " << coarse.force << " " << medium.force << " " << fine.force << "; pressure errors "
+                       << coarse.pressure << " " << medium.pressure << " " << fine.pressure
+                       << "; half-angle errors (deg) " << coarse.half_angle_deg << " " << medium.half_angle_deg
+                       << " " << fine.half_angle_deg);
+  CHECK(fine.force < medium.force);
+  CHECK(medium.force < coarse.force);
+  CHECK(fine.force < 0.01);
+  CHECK(fine.pressure < 1e-3);  // node by node, against the peak pressure
+  CHECK(coarse.half_angle_deg < 4.0);
+  CHECK(medium.half_angle_deg < 2.0);
+  CHECK(fine.half_angle_deg < 1.0);
+}
+
 TEST_CASE("Contact pair obeys Newton's third law", "[mechanics][contact]") {
   const auto sphere = std::make_shared<MeshProximity>(test::MakeLowerSphereCap(0.02, 0.006, 40));
   FrictionLaw friction;

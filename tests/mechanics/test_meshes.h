@@ -47,4 +47,32 @@ inline TriangleMesh MakeBowl(double radius, double half_width, int n) {
   return mesh;
 }
 
+/// The lower part of a cylinder of radius `radius` about the x axis: angles
+/// |theta| <= half_angle from the lowest line (y = r sin theta, z = -r cos theta),
+/// |x| <= length / 2, n_theta x n_x cells; normals away from the axis (convex, a
+/// shaft) or towards it (concave, a cup).
+inline TriangleMesh MakeLowerCylinderPatch(double radius, double half_angle, double length, int n_theta, int n_x,
+                                           bool towards_axis) {
+  TriangleMesh mesh;
+  for (int j = 0; j <= n_theta; ++j) {
+    const double theta = -half_angle + 2 * half_angle * j / n_theta;
+    for (int i = 0; i <= n_x; ++i)
+      mesh.vertices.emplace_back(-length / 2 + length * i / n_x, radius * std::sin(theta), -radius * std::cos(theta));
+  }
+  for (int j = 0; j < n_theta; ++j) {
+    for (int i = 0; i < n_x; ++i) {
+      const int a = j * (n_x + 1) + i, b = a + 1, c = a + n_x + 1, d = c + 1;
+      // (b - a) along +x, (c - a) along +theta: their cross product points towards the axis.
+      if (towards_axis) {
+        mesh.triangles.push_back({a, b, d});
+        mesh.triangles.push_back({a, d, c});
+      } else {
+        mesh.triangles.push_back({a, d, b});
+        mesh.triangles.push_back({a, c, d});
+      }
+    }
+  }
+  return mesh;
+}
+
 }  // namespace kneesim::test
