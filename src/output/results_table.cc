@@ -26,7 +26,7 @@ const char* const kColumns[] = {
     "patella_shift_mm", "patella_flexion_deg", "patella_spin_deg", "patella_tilt_deg",
     "pt_force_N", "quad_force_N", "mcl_force_N", "lcl_force_N", "collateral_x_N",
     "collateral_y_N", "collateral_z_N",
-    "iterations", "multiplier_updates", "split_iterations", "residual", "max_penetration_mm",
+    "iterations", "multiplier_updates", "split_iterations", "substeps", "residual", "max_penetration_mm",
     "R_FP_11", "R_FP_12", "R_FP_13", "R_FP_21", "R_FP_22", "R_FP_23", "R_FP_31", "R_FP_32", "R_FP_33",
     "p_FP_x_mm", "p_FP_y_mm", "p_FP_z_mm",
     "R_GF_11", "R_GF_12", "R_GF_13", "R_GF_21", "R_GF_22", "R_GF_23", "R_GF_31", "R_GF_32", "R_GF_33",
@@ -65,7 +65,7 @@ std::vector<double> CalcResultRow(const SampleResult& r) {
       f.patellar_tendon_tension, f.quadriceps_tension, f.mcl_tension, f.lcl_tension,
       collateral.x(), collateral.y(), collateral.z(),
       double(r.diagnostics.newton_iterations), double(r.diagnostics.multiplier_updates),
-      double(r.diagnostics.split_iterations), r.diagnostics.residual,
+      double(r.diagnostics.split_iterations), double(r.diagnostics.substeps), r.diagnostics.residual,
       r.diagnostics.max_penetration * kMm});
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) v.push_back(k.R_FP(i, j));

@@ -347,7 +347,48 @@ void QuasiStaticCycleSolver::SolveCycle(const LoadSeries& loads, KneeState* stat
   if (last < 0) last = int(loads.samples.size());
   if (state->solved_samples == 0 && first < last) ApproachFirstSample(loads.samples[first], state);
   for (int i = first; i < last; ++i) {
-    on_sample(SolveSample(i, loads.samples[i], loads.has_moments, state));
+    if (i == 0) {
+      on_sample(SolveSample(i, loads.samples[i], loads.has_moments, state));
+      continue;
+    }
+    on_sample(SolveSampleWithCutbacks(i, loads.samples[i - 1], loads.samples[i], loads.has_moments, state));
+  }
+}
+
+SampleResult QuasiStaticCycleSolver::SolveSampleWithCutbacks(int index, const LoadSample& previous,
+                                                             const LoadSample& load, bool has_moments,
+                                                             KneeState* state) const {
+  // A sample the solver cannot reach from the previous one is approached in 2, 4, 8
+  // substeps (flexion, time and forces interpolated linearly; friction committed at
+  // each), as a finer load series would be: where the femur revolves about C off the
+  // posterior condyles' centre, each 0.3 deg of deep flexion moves the contact by tens
+  // of micrometres, kilonewtons on the polyethylene.
+  const KneeState start = *state;
+  try {
+    return SolveSample(index, load, has_moments, state);
+  } catch (const NumericalError& first_failure) {
+    std::string tried;
+    for (int substeps : {2, 4, 8}) {
+      *state = start;
+      try {
+        for (int k = 1; k < substeps; ++k) {
+          const double s = double(k) / substeps;
+          LoadSample step;
+          step.time = previous.time + s * (load.time - previous.time);
+          step.flexion = previous.flexion + s * (load.flexion - previous.flexion);
+          step.f_B_T = previous.f_B_T + s * (load.f_B_T - previous.f_B_T);
+          step.m_B_T = previous.m_B_T + s * (load.m_B_T - previous.m_B_T);
+          SolveSample(index, step, false, state);
+        }
+        SampleResult result = SolveSample(index, load, has_moments, state);
+        result.diagnostics.substeps = substeps;
+        return result;
+      } catch (const NumericalError&) {
+        tried += (tried.empty() ? "" : ", ") + std::to_string(substeps);
+      }
+    }
+    *state = start;
+    throw NumericalError(std::string(first_failure.what()) + "; then " + tried + " substeps from the previous sample");
   }
 }
 

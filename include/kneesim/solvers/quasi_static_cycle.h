@@ -32,13 +32,16 @@ class QuasiStaticCycleSolver {
   /// Solves the samples [first, last) of `loads` and hands each result to
   /// `on_sample` as soon as it is solved (so results reach the disk one by one). A
   /// fresh state whose first sample is flexed is first brought there from full
-  /// extension in steps of 1 deg under that sample's force (not reported).
+  /// extension in steps of 1 deg under that sample's force (not reported). A sample
+  /// that does not converge from the previous one is retried in 2, 4 and 8 substeps.
   void SolveCycle(const LoadSeries& loads, KneeState* state,
                   const std::function<void(const SampleResult&)>& on_sample, int first = 0,
                   int last = -1) const;
 
  private:
   void ApproachFirstSample(const LoadSample& first, KneeState* state) const;
+  SampleResult SolveSampleWithCutbacks(int index, const LoadSample& previous, const LoadSample& load,
+                                       bool has_moments, KneeState* state) const;
   void CalibrateCollaterals(const LoadSample& load, KneeState* state) const;
   void SeatBodies(const LoadSplit& split, KneeState* state) const;
   SampleKinematics CalcKinematics(const KneeState& state) const;

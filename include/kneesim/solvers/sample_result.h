@@ -34,6 +34,7 @@ struct SolverDiagnostics {
   double residual = 0.0;         ///< scaled max-norm of the final residual (1 = tolerance)
   double max_penetration = 0.0;  ///< m, both contact pairs
   double wall_time = 0.0;        ///< s
+  int substeps = 1;              ///< 1, or the substeps from the previous sample it needed
 };
 
 struct SampleResult {
