@@ -3,6 +3,8 @@
 // a test that needs it when it is absent.
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -15,6 +17,14 @@ inline std::filesystem::path Gc6Dir() {
 }
 
 inline bool HaveGc6() { return std::filesystem::is_directory(Gc6Dir()); }
+
+/// A file's bytes ("" if it cannot be read).
+inline std::string ReadFileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 }  // namespace kneesim::test
 

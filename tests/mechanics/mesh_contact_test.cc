@@ -286,6 +286,28 @@ struct BlockFixture {
 };
 }  // namespace
 
+namespace {
+// Newton for the block: positions of 0.1 mm, forces of 1 kN.
+NewtonOptions BlockNewtonOptions() {
+  NewtonOptions options;
+  options.residual_tolerance = 1e-6;
+  options.u_scale = Eigen::Vector3d::Constant(1e4);
+  options.f_scale = Eigen::Vector3d::Constant(1e-3);
+  return options;
+}
+
+// Seats the block under the normal load N alone, then commits: no slip history yet.
+// Starts slightly penetrating (at zero gap the contact has no stiffness yet).
+Eigen::VectorXd SeatBlock(const MeshContactPair& pair, MeshContactState* state, double N, NewtonSolver* solver,
+                          const NewtonOptions& options) {
+  Eigen::VectorXd u = Eigen::Vector3d(0, 0, -1e-6);
+  BlockOnSurface seat(pair, state, Vector3(0, 0, -N), RigidTransform::Identity(), true);
+  REQUIRE(solver->Solve(seat, &u, options).converged);
+  pair.CommitConfiguration(state);
+  return u;
+}
+}  // namespace
+
 TEST_CASE("Friction: a block sticks below mu N and cannot stay put above it",
           "[mechanics][friction]") {
   BlockFixture fixture;
@@ -294,20 +316,9 @@ TEST_CASE("Friction: a block sticks below mu N and cannot stay put above it",
   const MeshContactPair pair(fixture.ground, fixture.block, FoundationLaw(), friction);
   const double N = 1000.0;
   NewtonSolver solver(3);
-  NewtonOptions options;
-  options.residual_tolerance = 1e-6;
-  options.u_scale = Eigen::Vector3d::Constant(1e4);
-  options.f_scale = Eigen::Vector3d::Constant(1e-3);
-
-  // Seat the block under the normal load alone, then commit: no slip history yet.
+  NewtonOptions options = BlockNewtonOptions();
   MeshContactState state = pair.MakeState();
-  // Start slightly penetrating: at zero gap the contact has no stiffness yet.
-  Eigen::VectorXd u = Eigen::Vector3d(0, 0, -1e-6);
-  {
-    BlockOnSurface seat(pair, &state, Vector3(0, 0, -N), RigidTransform::Identity(), true);
-    REQUIRE(solver.Solve(seat, &u, options).converged);
-    pair.CommitConfiguration(&state);
-  }
+  Eigen::VectorXd u = SeatBlock(pair, &state, N, &solver, options);
   const Eigen::VectorXd seated = u;
 
   SECTION("T = 0.5 mu N sticks, with the regularised slip") {
@@ -338,17 +349,9 @@ TEST_CASE("Friction keeps its traction across committed samples: no creep under 
   const MeshContactPair pair(fixture.ground, fixture.block, FoundationLaw(), friction);
   const double N = 1000.0, T = 0.5 * friction.coefficient * N;
   NewtonSolver solver(3);
-  NewtonOptions options;
-  options.residual_tolerance = 1e-6;
-  options.u_scale = Eigen::Vector3d::Constant(1e4);
-  options.f_scale = Eigen::Vector3d::Constant(1e-3);
+  const NewtonOptions options = BlockNewtonOptions();
   MeshContactState state = pair.MakeState();
-  Eigen::VectorXd u = Eigen::Vector3d(0, 0, -1e-6);
-  {
-    BlockOnSurface seat(pair, &state, Vector3(0, 0, -N), RigidTransform::Identity(), true);
-    REQUIRE(solver.Solve(seat, &u, options).converged);
-    pair.CommitConfiguration(&state);
-  }
+  Eigen::VectorXd u = SeatBlock(pair, &state, N, &solver, options);
   const double x_seated = u(0);
   const double stick_slip = friction.regularisation_slip * T / std::sqrt(std::pow(friction.coefficient * N, 2) - T * T);
   double x_first = 0.0;

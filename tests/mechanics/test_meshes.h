@@ -7,16 +7,18 @@
 
 namespace kneesim::test {
 
-/// A flat square patch in the plane z = `z`, centred on the z axis, `n` x `n` cells
-/// of side `width / n`, normals +z (or -z if !up).
-inline TriangleMesh MakeSquarePatch(double width, int n, double z = 0.0, bool up = true) {
+/// A flat rectangular patch in the plane z = `z`, centred on the z axis: n_x x n_y
+/// cells over width_x x width_y, normals +z (or -z if !up). Vertex (i, j) is
+/// number j (n_x + 1) + i.
+inline TriangleMesh MakeGridPatch(double width_x, double width_y, int n_x, int n_y, double z = 0.0,
+                                  bool up = true) {
   TriangleMesh mesh;
-  const double h = width / n;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) mesh.vertices.emplace_back(-width / 2 + i * h, -width / 2 + j * h, z);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+  for (int j = 0; j <= n_y; ++j)
+    for (int i = 0; i <= n_x; ++i)
+      mesh.vertices.emplace_back(-width_x / 2 + width_x * i / n_x, -width_y / 2 + width_y * j / n_y, z);
+  for (int j = 0; j < n_y; ++j) {
+    for (int i = 0; i < n_x; ++i) {
+      const int a = j * (n_x + 1) + i, b = a + 1, c = a + n_x + 1, d = c + 1;
       if (up) {
         mesh.triangles.push_back({a, b, d});
         mesh.triangles.push_back({a, d, c});
@@ -27,6 +29,11 @@ inline TriangleMesh MakeSquarePatch(double width, int n, double z = 0.0, bool up
     }
   }
   return mesh;
+}
+
+/// A flat square patch: `n` x `n` cells of side `width / n`.
+inline TriangleMesh MakeSquarePatch(double width, int n, double z = 0.0, bool up = true) {
+  return MakeGridPatch(width, width, n, n, z, up);
 }
 
 /// The lower cap of a sphere of radius `radius` centred at the origin: vertices on
@@ -53,24 +60,11 @@ inline TriangleMesh MakeBowl(double radius, double half_width, int n) {
 /// shaft) or towards it (concave, a cup).
 inline TriangleMesh MakeLowerCylinderPatch(double radius, double half_angle, double length, int n_theta, int n_x,
                                            bool towards_axis) {
-  TriangleMesh mesh;
-  for (int j = 0; j <= n_theta; ++j) {
-    const double theta = -half_angle + 2 * half_angle * j / n_theta;
-    for (int i = 0; i <= n_x; ++i)
-      mesh.vertices.emplace_back(-length / 2 + length * i / n_x, radius * std::sin(theta), -radius * std::cos(theta));
-  }
-  for (int j = 0; j < n_theta; ++j) {
-    for (int i = 0; i < n_x; ++i) {
-      const int a = j * (n_x + 1) + i, b = a + 1, c = a + n_x + 1, d = c + 1;
-      // (b - a) along +x, (c - a) along +theta: their cross product points towards the axis.
-      if (towards_axis) {
-        mesh.triangles.push_back({a, b, d});
-        mesh.triangles.push_back({a, d, c});
-      } else {
-        mesh.triangles.push_back({a, d, b});
-        mesh.triangles.push_back({a, c, d});
-      }
-    }
+  // The grid's y becomes the angle; its +z normals become the direction towards the axis.
+  TriangleMesh mesh = MakeGridPatch(length, 2 * half_angle, n_x, n_theta, 0.0, towards_axis);
+  for (Vector3& v : mesh.vertices) {
+    const double theta = v.y();
+    v = Vector3(v.x(), radius * std::sin(theta), -radius * std::cos(theta));
   }
   return mesh;
 }

@@ -9,16 +9,10 @@
 #include "kneesim/implant/implant_description_io.h"
 #include "kneesim/loads/load_series_reader.h"
 #include "kneesim/workflow/parameter_sweep.h"
+#include "../test_support.h"
 
 namespace kneesim {
 namespace {
-
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // summary.csv without its wall_time_s column (the only one that depends on the run).
 std::string WithoutWallTime(const std::string& csv) {
@@ -102,17 +96,17 @@ TEST_CASE("A sweep gives the same case results with 1 or 2 workers, skips done c
   for (std::size_t i = 0; i < r1.size(); ++i) {
     CHECK(r1[i].status == "complete");
     CHECK(r1[i].key == r2[i].key);
-    CHECK(ReadAll(base / "one" / "cases" / r1[i].key / "results.csv") ==
-          ReadAll(base / "two" / "cases" / r2[i].key / "results.csv"));
+    CHECK(test::ReadFileBytes(base / "one" / "cases" / r1[i].key / "results.csv") ==
+          test::ReadFileBytes(base / "two" / "cases" / r2[i].key / "results.csv"));
   }
-  const std::string summary = ReadAll(base / "one" / "summary.csv");
-  CHECK(WithoutWallTime(summary) == WithoutWallTime(ReadAll(base / "two" / "summary.csv")));
+  const std::string summary = test::ReadFileBytes(base / "one" / "summary.csv");
+  CHECK(WithoutWallTime(summary) == WithoutWallTime(test::ReadFileBytes(base / "two" / "summary.csv")));
   // The case keys differ: the parameters reach the runs.
   CHECK(r1[0].key != r1[1].key);
 
   // Again: every case is skipped and the summary is the same, wall times included.
   RunSweep(one);
-  CHECK(ReadAll(base / "one" / "summary.csv") == summary);
+  CHECK(test::ReadFileBytes(base / "one" / "summary.csv") == summary);
 
   // Shards 0/2 and 1/2 in their own folders hold the cases 0, 2 and 1, 3.
   SweepRequest s0 = MakeRequest(base / "s0", 8), s1 = MakeRequest(base / "s1", 8);
@@ -126,7 +120,7 @@ TEST_CASE("A sweep gives the same case results with 1 or 2 workers, skips done c
   CHECK(a[1].index == 2);
   CHECK(b[0].index == 1);
   REQUIRE(MergeSweepSummaries({base / "s1", base / "s0"}, base / "merged") == 4);
-  CHECK(WithoutWallTime(ReadAll(base / "merged" / "summary.csv")) == WithoutWallTime(summary));
+  CHECK(WithoutWallTime(test::ReadFileBytes(base / "merged" / "summary.csv")) == WithoutWallTime(summary));
   CHECK_THROWS_AS(MergeSweepSummaries({base / "s0", base / "s0"}, base / "twice"), InputError);
   std::filesystem::remove_all(base);
 }
@@ -145,7 +139,7 @@ TEST_CASE("A failing case is recorded with its error and the others go on", "[wo
   CHECK(results[0].status == "incomplete");
   CHECK(results[0].error.find("did not converge") != std::string::npos);
   CHECK(results[1].status == "complete");
-  const std::string summary = ReadAll(base / "summary.csv");
+  const std::string summary = test::ReadFileBytes(base / "summary.csv");
   CHECK(summary.find("incomplete") != std::string::npos);
   std::filesystem::remove_all(base);
 }

@@ -9,16 +9,10 @@
 #include "kneesim/implant/implant_description_io.h"
 #include "kneesim/loads/load_series_reader.h"
 #include "kneesim/workflow/simulation_run.h"
+#include "../test_support.h"
 
 namespace kneesim {
 namespace {
-
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 RunRequest MakeRequest(const std::filesystem::path& out, int samples) {
   const std::filesystem::path root(KNEESIM_SOURCE_DIR);
@@ -41,12 +35,12 @@ TEST_CASE("The same inputs write byte-identical results; summary.json differs on
   const RunOutcome b = RunSimulation(MakeRequest(base / "b", 60));
   REQUIRE(a.complete);
   REQUIRE(b.complete);
-  const std::string csv_a = ReadAll(base / "a" / "results.csv");
+  const std::string csv_a = test::ReadFileBytes(base / "a" / "results.csv");
   REQUIRE(csv_a.size() > 1000);
-  CHECK(csv_a == ReadAll(base / "b" / "results.csv"));
-  CHECK(ReadAll(base / "a" / "configuration.toml") == ReadAll(base / "b" / "configuration.toml"));
-  nlohmann::json ja = nlohmann::json::parse(ReadAll(base / "a" / "summary.json"));
-  nlohmann::json jb = nlohmann::json::parse(ReadAll(base / "b" / "summary.json"));
+  CHECK(csv_a == test::ReadFileBytes(base / "b" / "results.csv"));
+  CHECK(test::ReadFileBytes(base / "a" / "configuration.toml") == test::ReadFileBytes(base / "b" / "configuration.toml"));
+  nlohmann::json ja = nlohmann::json::parse(test::ReadFileBytes(base / "a" / "summary.json"));
+  nlohmann::json jb = nlohmann::json::parse(test::ReadFileBytes(base / "b" / "summary.json"));
   for (const char* time_key : {"wall_time_s", "slowest_sample_s"}) {
     REQUIRE(ja.contains(time_key));
     ja.erase(time_key);
