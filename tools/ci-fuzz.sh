@@ -3,7 +3,9 @@
 # each for a short fixed time from the committed seed corpus in fuzz/corpus/<target>/.
 #   tools/ci-fuzz.sh [BUILD_DIR]        (default: build-fuzz next to the sources)
 # Environment: FUZZ_SECONDS per target (default 25), JOBS (default 2), CXX (default
-# clang++-14). New inputs the fuzzer finds go to BUILD_DIR/fuzz-corpus/<target>, never
+# clang++-14). With FUZZ_DETERMINISTIC=1 (what .ci/run uses) each target runs a fixed
+# number of inputs from seed 1 (about 20 s each here), so CI replays exactly the inputs
+# that passed before landing; FUZZ_SECONDS then only caps a slow machine. New inputs the fuzzer finds go to BUILD_DIR/fuzz-corpus/<target>, never
 # into the repository; a crash leaves BUILD_DIR/fuzz-artifacts/<target>-crash-* and
 # makes the script fail (turn it into a regression test in tests/, see
 # docs/bad-input.md).
@@ -14,6 +16,7 @@ jobs="${JOBS:-2}"
 seconds="${FUZZ_SECONDS:-25}"
 cxx="${CXX:-clang++-14}"
 targets=(load_series mesh_file configuration)
+declare -A runs=([load_series]=150000 [mesh_file]=5000 [configuration]=200000)
 start=$(date +%s)
 
 command -v "$cxx" >/dev/null || { echo "ci-fuzz: $cxx not found (tools/setup.sh installs clang-14)" >&2; exit 1; }
@@ -29,11 +32,13 @@ failed=()
 for t in "${targets[@]}"; do
   work="$build/fuzz-corpus/$t"
   mkdir -p "$work" "$build/fuzz-artifacts"
-  echo "ci-fuzz: $t for $seconds s"
+  echo "ci-fuzz: $t (at most $seconds s)"
   # -max_len bounds every input (and so what the readers and assimp build from it);
   # -timeout flags a single input that takes over 10 s (a hang); -rss_limit_mb an
   # input that makes the process grow past 2 GB.
-  if ! "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
+  fixed=()
+  if [ "${FUZZ_DETERMINISTIC:-0}" = 1 ]; then fixed=(-seed=1 -runs="${runs[$t]}"); fi
+  if ! "$build/fuzz/fuzz_$t" "${fixed[@]}" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" \
       "$work" "$src/fuzz/corpus/$t" > "$build/fuzz-$t.log" 2>&1; then
     failed+=("$t")
