@@ -1,6 +1,7 @@
 // kneesim's benchmark (not a test): prints what one contact evaluation costs on the
-// built-in implant and on the Grand Challenge 6 meshes at the first sample of the knee
-// bend, and what a whole knee-bend cycle costs. Compare ratios within one run: the
+// verification pairs of the contact tests, on the built-in implant and on the Grand
+// Challenge 6 meshes at the first sample of the knee bend, and what a whole knee-bend
+// cycle costs (samples/s, Newton iterations per sample, memory). Compare ratios within one run: the
 // machines are shared.
 //
 //   ./build/kneesim_bench            contact evaluations and one knee-bend cycle
@@ -23,6 +24,7 @@
 #include "kneesim/model/knee_model.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
 #include "kneesim/workflow/parameter_sweep.h"
+#include "mechanics/test_meshes.h"  // the verification meshes of tests/mechanics
 
 namespace kneesim {
 namespace {
@@ -77,6 +79,92 @@ void BenchContact(const std::string& name, const ImplantDescription& implant, co
                   1e6 * t, double(c.local_queries) / calls, double(c.walk_steps) / calls,
                   double(c.global_queries) / calls);
     }
+  }
+}
+
+// The pair's master lowered by u (m) along -z onto the fixed nodes, under a load W:
+// F(u) = contact z force on the nodes' body + W.
+class PressedPair : public NonlinearSystem {
+ public:
+  PressedPair(const MeshContactPair& pair, MeshContactState* state, RigidTransform X_WA0, double load_N)
+      : pair_(pair), state_(state), X_WA0_(X_WA0), load_N_(load_N) {}
+  int size() const override { return 1; }
+  bool CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F) override {
+    PairWrench w;
+    pair_.Evaluate(Pose(u(0)), RigidTransform::Identity(), state_, &w, false);
+    F->resize(1);
+    (*F)(0) = w.wrench(11) + load_N_;
+    return true;
+  }
+  bool CalcJacobian(const Eigen::VectorXd& u, Eigen::MatrixXd* J) override {
+    PairWrench w;
+    pair_.Evaluate(Pose(u(0)), RigidTransform::Identity(), state_, &w, true);
+    J->resize(1, 1);
+    (*J)(0, 0) = -w.stiffness(11, 5);  // d f_B,z / d(-z_A)
+    return true;
+  }
+
+ private:
+  RigidTransform Pose(double u) const {
+    RigidTransform X = X_WA0_;
+    X.translation().z() -= u;
+    return X;
+  }
+  const MeshContactPair& pair_;
+  MeshContactState* state_;
+  RigidTransform X_WA0_;
+  double load_N_;
+};
+
+// The verification pairs of the contact tests: a sphere (R 20 mm, 120 x 120 cells)
+// pressed 0.2 mm into a plane of nodes (160 x 160), and a shaft (R 20 mm) lowered
+// 0.16 mm in a cup 0.1 mm larger (160 x 10 cells), elastic foundation.
+void BenchAnalyticPairs() {
+  NormalContactLaw law;
+  law.kind = ContactLawKind::kElasticFoundation;
+  law.foundation_stiffness = NormalContactLaw::CalcFoundationStiffness(600e6, 0.46, 8e-3);
+  struct Case {
+    const char* what;
+    std::shared_ptr<MeshProximity> master;
+    TriangleMesh nodes;
+    RigidTransform X_WA;
+    double depth;  // m, how far X_WA is below first touch
+  };
+  std::vector<Case> cases;
+  cases.push_back({"sphere on plane", std::make_shared<MeshProximity>(test::MakeLowerSphereCap(0.02, 0.006, 120)),
+                   test::MakeSquarePatch(0.01, 160), MakeRigidTransform(Matrix3::Identity(), Vector3(0, 0, 0.02 - 2e-4)), 2e-4});
+  cases.push_back({"cylinder in cup",
+                   std::make_shared<MeshProximity>(test::MakeLowerCylinderPatch(0.02, 85 * M_PI / 180, 0.014, 400, 14, false)),
+                   test::MakeLowerCylinderPatch(0.0201, 80 * M_PI / 180, 0.01, 160, 10, true),
+                   MakeRigidTransform(Matrix3::Identity(), Vector3(0, 0, -1.6e-4)), 6e-5});
+  for (Case& c : cases) {
+    const MeshContactPair pair(c.master, c.nodes, law, FrictionLaw{});
+    MeshContactState state = pair.MakeState();
+    PairWrench wrench;
+    for (bool stiffness : {false, true}) {
+      const double t = TimePerCall([&] {
+        wrench.SetZero();
+        pair.Evaluate(c.X_WA, RigidTransform::Identity(), &state, &wrench, stiffness);
+      });
+      int active = 0;
+      for (double p : state.pressure) active += p > 0;
+      std::printf("%-18s %-16s %-9s nodes %6d active %5d  %8.0f evaluations/s  %7.1f us/evaluation\n", "analytic",
+                  c.what, stiffness ? "+tangent" : "forces", pair.node_count(), active, 1.0 / t, 1e6 * t);
+    }
+    // Newton from first touch to the load of this pose.
+    const double load_N = -wrench.wrench(11);
+    MeshContactState fresh = pair.MakeState();
+    RigidTransform X_touch = c.X_WA;
+    X_touch.translation().z() += c.depth;
+    PressedPair pressed(pair, &fresh, X_touch, load_N);
+    NewtonSolver newton(1);
+    NewtonOptions options;
+    options.residual_tolerance = 1e-6 * load_N;
+    Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.1 * c.depth);
+    const NewtonReport report = newton.Solve(pressed, &u, options);
+    std::printf("%-18s %-16s Newton from 10 %% of the depth to %.0f N: %s in %d iterations, %d evaluations, depth %.4f mm (pose %.4f mm)\n",
+                "analytic", c.what, load_N, report.converged ? "converged" : "FAILED", report.iterations,
+                report.residual_evaluations, u(0) * 1e3, c.depth * 1e3);
   }
 }
 
@@ -147,6 +235,7 @@ int main(int argc, char** argv) {
       BenchSweep(uc, loads);
       return 0;
     }
+    BenchAnalyticPairs();
     BenchContact("kneesim-uc-size4", uc, loads);
     const bool have_gc6 = std::filesystem::is_directory(gc6);
     if (have_gc6) BenchContact("gc6-dm", LoadGc6DmImplant(gc6), loads);
