@@ -47,9 +47,7 @@ std::string SplitAssignment(const std::string& text, const std::string& source, 
   if (eq == std::string::npos || eq == 0)
     throw InputError(source, text, "expected KEY=VALUES, e.g. patellar_tendon.stiffness_N_per_mm=300,500,1000");
   const std::string key = text.substr(0, eq);
-  bool known = false;
-  for (const ParameterInfo& info : ListParameters()) known = known || info.key == key;
-  if (!known) throw InputError(source, text, "unknown parameter '" + key + "' (kneesim parameters lists them)");
+  if (FindParameter(key) == nullptr) throw InputError(source, text, "unknown parameter '" + key + "' (kneesim parameters lists them)");
   *value = text.substr(eq + 1);
   return key;
 }
@@ -78,6 +76,20 @@ std::string CsvField(const std::string& text) {
   std::string quoted = "\"";
   for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   return quoted + "\"";
+}
+
+// Fills status, error, wall time and summary from a case's finished summary.json;
+// false if there is none (never run, or killed before the end).
+bool ReadFinishedCase(const std::filesystem::path& summary_path, SweepCaseResult* r) {
+  if (!std::filesystem::is_regular_file(summary_path)) return false;
+  std::ifstream in(summary_path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("results") || !j.contains("wall_time_s")) return false;
+  r->summary = j;
+  r->status = j.value("complete", false) ? "complete" : "incomplete";
+  r->error = j.value("error", std::string());
+  r->wall_time_s = j.value("wall_time_s", 0.0);
+  return true;
 }
 
 }  // namespace
@@ -240,33 +252,18 @@ std::vector<SweepCaseResult> RunSweep(const SweepRequest& request) {
     for (std::size_t k = next++; k < results.size(); k = next++) {
       SweepCaseResult& r = results[k];
       const std::filesystem::path folder = request.output_dir / "cases" / r.key;
-      const std::filesystem::path summary = folder / "summary.json";
-      // Done before (complete, or failed on a sample): reuse its summary.
-      bool reused = false;
-      if (std::filesystem::is_regular_file(summary)) {
-        std::ifstream in(summary);
-        const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-        if (!j.is_discarded() && j.contains("results") && j.contains("wall_time_s")) {
-          r.summary = j;
-          r.status = j.value("complete", false) ? "complete" : "incomplete";
-          r.error = j.value("error", std::string());
-          r.wall_time_s = j.value("wall_time_s", 0.0);
-          reused = true;
-        }
-      }
-      if (!reused) {
+      // A case done before (complete, or failed on a sample) has a finished summary:
+      // reuse it. Otherwise run it; either way the row comes from that summary.
+      if (!ReadFinishedCase(folder / "summary.json", &r)) {
         RunRequest run = request.base;
         run.output_dir = folder;
         run.on_progress = nullptr;
         try {
           for (const auto& [key, value] : r.sweep_case.assignments)
             ApplyOverride(key + "=" + value, "sweep case " + std::to_string(r.index), &run.parameters);
-          const RunOutcome outcome = RunSimulation(run);
-          r.status = outcome.complete ? "complete" : "incomplete";
-          r.error = outcome.error;
-          r.wall_time_s = outcome.wall_time_s;
-          std::ifstream in(summary);
-          r.summary = nlohmann::json::parse(in, nullptr, false);
+          RunSimulation(run);
+          if (!ReadFinishedCase(folder / "summary.json", &r))
+            throw InputError((folder / "summary.json").string(), "", "the run left no finished summary");
         } catch (const std::exception& e) {
           r.status = "error";
           r.error = e.what();

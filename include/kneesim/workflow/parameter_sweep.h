@@ -70,7 +70,7 @@ struct SweepCaseResult {
   int index = 0;  ///< in SweepRequest::cases
   SweepCase sweep_case;
   std::string key;     ///< configuration hash = folder name under cases/
-  std::string status;  ///< "complete", "incomplete" (a sample failed), "error" (bad input), "skipped" (done before)
+  std::string status;  ///< "complete", "incomplete" (a sample failed), "error" (bad input or no result)
   std::string error;
   double wall_time_s = 0.0;
   nlohmann::json summary;  ///< the case's summary.json
