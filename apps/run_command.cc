@@ -37,8 +37,16 @@ void PrintProgress(const SampleResult& r, int done, int total, double elapsed_s)
 void Run(const RunOptions& o) {
   RunRequest request = BuildRunRequest(o);
   request.output_dir = o.out.empty() ? std::filesystem::path("results") / request.activity : std::filesystem::path(o.out);
+  request.resume = o.resume;
+  if (o.vtk_every < 0) throw InputError("--vtk-every", std::to_string(o.vtk_every), "must be >= 1");
+  // Every 10th sample unless asked: a frame of the built-in implant is about 1 MB.
+  if (o.vtk || o.vtk_every > 0) request.vtk_every_samples = o.vtk_every > 0 ? o.vtk_every : 10;
+  if (o.resume && IsRunComplete(request.output_dir)) {
+    std::cout << "complete already: " << (request.output_dir / "summary.json").string() << " (nothing to resume)\n";
+    return;
+  }
   const bool show_progress = !o.quiet && isatty(STDERR_FILENO);
-  std::cerr << "kneesim run: " << request.activity << " (" << request.loads.samples.size()
+  std::cerr << "kneesim run: " << (o.resume ? "resuming " : "") << request.activity << " (" << request.loads.samples.size()
             << " samples) on " << request.implant.name << " -> " << request.output_dir.string() << "\n";
   const auto start = std::chrono::steady_clock::now();
   if (show_progress) {
@@ -81,6 +89,13 @@ void AddRunCommand(CLI::App& app) {
              "the knee bend on the built-in implant kneesim-uc-size4.");
   AddRunOptions(run, options);
   run->add_option("--out", options->out, "results folder (default results/ACTIVITY)");
+  run->add_flag("--vtk", options->vtk,
+                "write ParaView files (contact pressure on every part, tendons and ligaments) into OUT/vtk, "
+                "with OUT/vtk/knee.pvd as the time series; every 10th sample");
+  run->add_option("--vtk-every", options->vtk_every, "ParaView files of every N-th sample (implies --vtk; 1: all)");
+  run->add_flag("--resume", options->resume,
+                "continue the run in --out from its checkpoint (a run killed or failed partway); the same "
+                "implant, loads and model parameters are needed, solver.* settings may differ");
   run->callback([options] { Run(*options); });
 }
 

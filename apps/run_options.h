@@ -23,6 +23,9 @@ struct RunOptions {
   std::string side = "right";
   std::string force_on = "femur";
   bool quiet = false;
+  bool resume = false;  ///< kneesim run only
+  bool vtk = false;     ///< kneesim run only
+  int vtk_every = 0;    ///< kneesim run only; 0: every sample when vtk
 };
 
 /// Registers the shared options on `command` (everything but --out).

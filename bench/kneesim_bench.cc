@@ -24,6 +24,8 @@
 #include "kneesim/model/knee_model.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
 #include "kneesim/workflow/parameter_sweep.h"
+#include "kneesim/workflow/run_checkpoint.h"
+#include "kneesim/workflow/simulation_run.h"
 #include "mechanics/test_meshes.h"  // the verification meshes of tests/mechanics
 
 namespace kneesim {
@@ -171,7 +173,9 @@ void BenchAnalyticPairs() {
 void BenchCycle(const std::string& name, const ImplantDescription& implant, const LoadSeries& loads) {
   const KneeModel model(implant, KneeParameters{});
   const QuasiStaticCycleSolver solver(model);
-  KneeState state = solver.MakeInitialState();
+  RunCheckpoint checkpoint;
+  KneeState& state = checkpoint.state;
+  state = solver.MakeInitialState();
   int samples = 0;
   long iterations = 0;
   const auto start = Clock::now();
@@ -179,6 +183,7 @@ void BenchCycle(const std::string& name, const ImplantDescription& implant, cons
     solver.SolveCycle(loads, &state, [&](const SampleResult& r) {
       ++samples;
       iterations += r.diagnostics.newton_iterations;
+      checkpoint.results.push_back(r);
     });
   } catch (const std::exception& e) {
     std::printf("%s knee bend stopped: %s\n", name.c_str(), e.what());
@@ -190,6 +195,16 @@ void BenchCycle(const std::string& name, const ImplantDescription& implant, cons
               "peak resident memory %.0f MB\n",
               name.c_str(), samples, loads.samples.size(), t, samples / t, double(iterations) / std::max(1, samples),
               usage.ru_maxrss / 1024.0);
+  // What a run pays for its checkpoints (kCheckpointIntervalSamples): one with every
+  // sample of the cycle, written and read back.
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "kneesim-bench-checkpoint.bin";
+  const double write_s = TimePerCall([&] { WriteRunCheckpoint(path, checkpoint); }, 0.5);
+  const double read_s = TimePerCall([&] { ReadRunCheckpoint(path); }, 0.5);
+  std::printf("%-18s checkpoint of %d samples: %.1f MB, write %.1f ms, read %.1f ms; every %d samples that is "
+              "%.2f %% of the cycle time\n",
+              name.c_str(), samples, std::filesystem::file_size(path) / 1e6, 1e3 * write_s, 1e3 * read_s,
+              kCheckpointIntervalSamples, 100 * write_s / kCheckpointIntervalSamples / (t / std::max(1, samples)));
+  std::filesystem::remove(path);
 }
 
 void BenchSweep(const ImplantDescription& implant, const LoadSeries& loads) {

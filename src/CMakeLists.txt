@@ -48,12 +48,15 @@ add_library(kneesim
   # output: results tables, summaries
   output/results_table.cc
   output/run_summary.cc
+  output/vtk_polydata.cc
+  output/knee_vtk_writer.cc
   # config: the configuration file
   config/parameter_registry.cc
   config/configuration.cc
   # workflow: whole runs (results folders)
   workflow/simulation_run.cc
   workflow/parameter_sweep.cc
+  workflow/run_checkpoint.cc
 )
 add_library(kneesim::kneesim ALIAS kneesim)
 target_include_directories(kneesim PUBLIC

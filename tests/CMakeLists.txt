@@ -32,6 +32,8 @@ add_executable(kneesim_tests
   workflow/knee_validation_test.cc
   workflow/simulation_run_test.cc
   workflow/parameter_sweep_test.cc
+  workflow/run_checkpoint_test.cc
+  apps/run_resume_test.cc
 )
 target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_warnings Catch2::Catch2)
 target_compile_definitions(kneesim_tests PRIVATE
@@ -41,3 +43,14 @@ target_compile_definitions(kneesim_tests PRIVATE
   KNEESIM_CLI_PATH="$<TARGET_FILE:kneesim_cli>")
 add_dependencies(kneesim_tests kneesim_cli)
 catch_discover_tests(kneesim_tests)
+
+# Tests in Python, with Debian's interpreter (the one its python3-* packages serve;
+# a python3 earlier on the PATH, such as a pyenv shim, may not see them).
+find_program(KNEESIM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT KNEESIM_PYTHON3)
+  find_program(KNEESIM_PYTHON3 NAMES python3 REQUIRED)
+endif()
+add_test(NAME "VTK files of a run read back with VTK and reproduce its contact and tissue forces"
+  COMMAND ${KNEESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/output/vtk_output_test.py
+          $<TARGET_FILE:kneesim_cli> ${PROJECT_SOURCE_DIR}/loads/knee_bend.csv
+          ${CMAKE_CURRENT_BINARY_DIR}/vtk-output-test)

@@ -217,17 +217,10 @@ std::vector<SweepCase> ReadSweepCases(const std::filesystem::path& path) {
 }
 
 std::string CalcSweepCaseKey(const RunRequest& base, const SweepCase& sweep_case) {
-  KneeParameters parameters = base.parameters;
+  RunRequest run = base;
   for (const auto& [key, value] : sweep_case.assignments)
-    ApplyOverride(key + "=" + value, "sweep case", &parameters);
-  std::ostringstream identity;
-  identity << FormatConfiguration(parameters) << "\nimplant " << base.implant.name << " " << base.implant.source
-           << "\nloads " << base.loads.source << " " << base.loads.samples.size() << "\nactivity " << base.activity;
-  for (const InputFile& input : base.inputs) {
-    identity << "\ninput " << input.role << " " << input.path;
-    if (std::filesystem::is_regular_file(input.path)) identity << " " << CalcFileHash(input.path);
-  }
-  return FormatHash(CalcFnv1a64(identity.str()));
+    ApplyOverride(key + "=" + value, "sweep case", &run.parameters);
+  return CalcRunKey(run);
 }
 
 std::vector<SweepCaseResult> RunSweep(const SweepRequest& request) {
@@ -258,6 +251,8 @@ std::vector<SweepCaseResult> RunSweep(const SweepRequest& request) {
         RunRequest run = request.base;
         run.output_dir = folder;
         run.on_progress = nullptr;
+        // A case killed partway goes on from its checkpoint.
+        run.resume = std::filesystem::is_regular_file(folder / "checkpoint.bin");
         try {
           for (const auto& [key, value] : r.sweep_case.assignments)
             ApplyOverride(key + "=" + value, "sweep case " + std::to_string(r.index), &run.parameters);

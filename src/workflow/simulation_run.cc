@@ -2,14 +2,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <memory>
+#include <sstream>
 
 #include "kneesim/common/error.h"
 #include "kneesim/common/hash.h"
 #include "kneesim/config/configuration.h"
 #include "kneesim/config/parameter_registry.h"
 #include "kneesim/model/knee_model.h"
+#include "kneesim/output/knee_vtk_writer.h"
 #include "kneesim/output/results_table.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
+#include "kneesim/workflow/run_checkpoint.h"
 
 namespace kneesim {
 
@@ -33,11 +38,55 @@ nlohmann::json DescribeParameters(const KneeParameters& parameters) {
 }
 }  // namespace
 
+std::string CalcRunKey(const RunRequest& request, bool with_solver_settings) {
+  KneeParameters parameters = request.parameters;
+  if (!with_solver_settings) parameters.solver = SolverParameters{};
+  std::ostringstream identity;
+  identity << FormatConfiguration(parameters) << "\nimplant " << request.implant.name << " "
+           << request.implant.source << "\nloads " << request.loads.source << " " << request.loads.samples.size()
+           << "\nactivity " << request.activity;
+  for (const InputFile& input : request.inputs) {
+    identity << "\ninput " << input.role << " " << input.path;
+    if (std::filesystem::is_regular_file(input.path)) identity << " " << CalcFileHash(input.path);
+  }
+  return FormatHash(CalcFnv1a64(identity.str()));
+}
+
+bool IsRunComplete(const std::filesystem::path& output_dir) {
+  if (std::filesystem::exists(output_dir / "checkpoint.bin")) return false;
+  std::ifstream in(output_dir / "summary.json");
+  if (!in) return false;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return !j.is_discarded() && j.value("complete", false);
+}
+
 RunOutcome RunSimulation(const RunRequest& request) {
   const auto start = std::chrono::steady_clock::now();
   std::error_code error;
   std::filesystem::create_directories(request.output_dir, error);
   if (error) throw InputError(request.output_dir.string(), "", "cannot create the results folder: " + error.message());
+
+  const KneeModel model(request.implant, request.parameters);
+  const QuasiStaticCycleSolver solver(model);
+  // A resumed run checks its checkpoint before it touches any file of the folder.
+  const std::filesystem::path checkpoint_path = request.output_dir / "checkpoint.bin";
+  RunCheckpoint checkpoint;
+  checkpoint.run_key = CalcRunKey(request, false);
+  if (request.resume) {
+    RunCheckpoint saved = ReadRunCheckpoint(checkpoint_path);
+    if (saved.run_key != checkpoint.run_key)
+      throw InputError(checkpoint_path.string(), "run key",
+                       "the checkpoint belongs to another run (key " + saved.run_key + ", this run's is " +
+                           checkpoint.run_key + "): same implant, loads and model parameters needed to resume");
+    if (saved.results.size() > request.loads.samples.size())
+      throw InputError(checkpoint_path.string(), "samples",
+                       "the checkpoint holds " + std::to_string(saved.results.size()) + " samples, the loads " +
+                           std::to_string(request.loads.samples.size()));
+    checkpoint = std::move(saved);
+  } else {
+    std::filesystem::remove(checkpoint_path, error);  // a stale one from an earlier run
+    checkpoint.state = solver.MakeInitialState();
+  }
 
   nlohmann::json summary_json;
   summary_json["kneesim_version"] = GetKneesimVersion();
@@ -47,30 +96,45 @@ RunOutcome RunSimulation(const RunRequest& request) {
   summary_json["loads"] = {{"source", request.loads.source}, {"samples", request.loads.samples.size()}};
   summary_json["inputs"] = DescribeInputs(request);
   summary_json["parameters"] = DescribeParameters(request.parameters);
+  if (request.resume) summary_json["resumed_from_sample"] = checkpoint.results.size();
   const std::filesystem::path summary_path = request.output_dir / "summary.json";
   // Mark the folder incomplete before the first sample: a killed run is never
   // mistaken for a finished one.
   WriteFileAtomically(summary_path, summary_json.dump(2) + "\n");
   WriteFileAtomically(request.output_dir / "configuration.toml", FormatConfiguration(request.parameters));
-
-  const KneeModel model(request.implant, request.parameters);
-  const QuasiStaticCycleSolver solver(model);
-  KneeState state = solver.MakeInitialState();
-  ResultsCsvWriter writer(request.output_dir / "results.csv", request.loads.has_moments);
-  std::vector<SampleResult> results;
-  results.reserve(request.loads.samples.size());
+  KneeState& state = checkpoint.state;
+  std::vector<SampleResult>& results = checkpoint.results;
   RunOutcome outcome;
+  outcome.first_sample_solved = int(results.size());
+  // results.csv is rebuilt from the checkpoint's samples (a killed run may have
+  // written rows after its last checkpoint; they are solved again).
+  ResultsCsvWriter writer(request.output_dir / "results.csv", request.loads.has_moments);
+  for (const SampleResult& result : results) writer.Append(result);
+  results.reserve(request.loads.samples.size());
   const int total = int(request.loads.samples.size());
+  std::unique_ptr<KneeVtkWriter> vtk;
+  if (request.vtk_every_samples > 0)
+    vtk = std::make_unique<KneeVtkWriter>(model, request.output_dir / "vtk", request.vtk_every_samples);
   try {
-    solver.SolveCycle(request.loads, &state, [&](const SampleResult& result) {
-      writer.Append(result);
-      results.push_back(result);
-      if (request.on_progress) request.on_progress(result, int(results.size()), total);
-    });
+    solver.SolveCycle(
+        request.loads, &state,
+        [&](const SampleResult& result) {
+          writer.Append(result);
+          results.push_back(result);
+          if (vtk) vtk->WriteFrame(result, state, results);
+          if (results.size() % kCheckpointIntervalSamples == 0) WriteRunCheckpoint(checkpoint_path, checkpoint);
+          if (request.on_progress) request.on_progress(result, int(results.size()), total);
+        },
+        outcome.first_sample_solved);
     outcome.complete = true;
   } catch (const NumericalError& e) {
     outcome.error = e.what();
+    // A failed sample leaves the state of the last good one (the cycle solver
+    // restores it), from which a resumed run goes on; a failure before the first
+    // sample leaves nothing worth keeping.
+    if (!results.empty()) WriteRunCheckpoint(checkpoint_path, checkpoint);
   }
+  if (vtk) vtk->Finish(results);
   outcome.samples_solved = int(results.size());
   outcome.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.summary = CalcRunSummary(results);
@@ -85,6 +149,8 @@ RunOutcome RunSimulation(const RunRequest& request) {
   summary_json["slowest_sample_s"] = slowest_sample_s;
   summary_json["results"] = ToJson(outcome.summary);
   WriteFileAtomically(summary_path, summary_json.dump(2) + "\n");
+  // Only after summary.json says complete: a run killed in between still resumes.
+  if (outcome.complete) std::filesystem::remove(checkpoint_path, error);
   return outcome;
 }
 

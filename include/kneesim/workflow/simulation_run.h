@@ -30,13 +30,27 @@ struct RunRequest {
   std::filesystem::path output_dir;
   /// Called after each solved sample with (solved so far, total).
   std::function<void(const SampleResult&, int, int)> on_progress;
+  /// Continue from output_dir/checkpoint.bin instead of starting over (see
+  /// RunSimulation).
+  bool resume = false;
+  /// Write ParaView files of every this many samples into output_dir/vtk (0: none);
+  /// see KneeVtkWriter.
+  int vtk_every_samples = 0;
 };
+
+/// The run writes output_dir/checkpoint.bin after every this many samples, and after
+/// the last good sample when one fails; it removes it when the run completes.
+/// Measured (kneesim_bench): a checkpoint holding the whole knee bend is 3.8 MB and
+/// takes 16 ms to write, 2 % of the time of the 20 samples between checkpoints.
+constexpr int kCheckpointIntervalSamples = 20;
 
 struct RunOutcome {
   bool complete = false;
   std::string error;  ///< the failure, when !complete
   int samples_solved = 0;
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;  ///< this process's, s
+  /// The first sample this process solved: 0, or where a resumed run went on.
+  int first_sample_solved = 0;
   RunSummary summary;
 };
 
@@ -44,7 +58,23 @@ struct RunOutcome {
 /// sample that does not converge: the outcome says so, and the results up to it
 /// stay on disk with summary.json "complete": false. Throws InputError for bad
 /// input or an unwritable folder.
+///
+/// With request.resume, the run continues from output_dir/checkpoint.bin: results.csv
+/// is rewritten from the checkpoint's samples and the run goes on from the next one,
+/// giving the files an uninterrupted run gives (but for the times in summary.json,
+/// which also records "resumed_from_sample"). Throws InputError if there is no
+/// checkpoint, or if it belongs to another run (different implant, loads or model
+/// parameters; the solver.* settings may differ, so that a failed run can be resumed
+/// with other solver settings).
 RunOutcome RunSimulation(const RunRequest& request);
+
+/// True if output_dir/summary.json says the run completed (and no checkpoint is left).
+bool IsRunComplete(const std::filesystem::path& output_dir);
+
+/// A stable key of a run's identity (16 hex digits): its full configuration, the
+/// implant, the loads and the hashes of its input files. Without the solver
+/// settings when !with_solver_settings (the key of a checkpoint).
+std::string CalcRunKey(const RunRequest& request, bool with_solver_settings = true);
 
 /// The library's version.
 const char* GetKneesimVersion();
