@@ -71,6 +71,12 @@ void Run(const RunOptions& o) {
                 s.tibial_rotation_deg.flexion / units::kDegree);
     std::printf("  contact-force mismatch to F^B  max %.2f N, mean %.2f N\n", s.max_mismatch_N, s.mean_mismatch_N);
     std::printf("  Newton iterations per sample  %.2f\n", s.mean_newton_iterations);
+    if (s.has_measured_moments) {
+      // The load file's measured moments against the simulated ones (summary.json too).
+      for (int axis = 0; axis < 3; ++axis)
+        std::printf("  tibial moment M_%c against the measured: RMSE %.3f N m, correlation %.4f\n", "xyz"[axis],
+                    s.moment_rmse_Nm(axis), s.moment_correlation(axis));
+    }
   }
   std::cout << "  results: " << (request.output_dir / "results.csv").string() << ", "
             << (request.output_dir / "summary.json").string() << "\n";

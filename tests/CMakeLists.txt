@@ -33,6 +33,7 @@ add_executable(kneesim_tests
   workflow/simulation_run_test.cc
   workflow/parameter_sweep_test.cc
   workflow/run_checkpoint_test.cc
+  workflow/moment_regression_test.cc
   apps/run_resume_test.cc
 )
 target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_warnings Catch2::Catch2)
