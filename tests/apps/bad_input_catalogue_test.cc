@@ -417,6 +417,42 @@ TEST_CASE("bad input catalogue: command line", "[reliability]") {
 }  // namespace kneesim
 
 namespace kneesim {
+TEST_CASE("bad input catalogue: sweeps (kneesim sweep)", "[reliability]") {
+  // Every row fails before a case runs: the sweep checks all its cases first.
+  const std::string sweep = "sweep --quiet --out " + Quoted(fs::temp_directory_path() / "kneesim-bad-sweep") + " ";
+  const std::string header = "patellar_tendon.stiffness_N_per_mm,patella.height_offset_mm\n";
+  CheckRows({
+      {"S1", "", "", sweep + "--grid patellar_tendon.stiffness_N_per_mm", kExitInput,
+       {"--grid: patellar_tendon.stiffness_N_per_mm: expected KEY=VALUES"}},
+      {"S2", "", "", sweep + "--grid no.such_key=1,2", kExitInput,
+       {"--grid: no.such_key=1,2: unknown parameter 'no.such_key'"}},
+      {"S3", "", "", sweep + "--grid patellar_tendon.stiffness_N_per_mm=300,abc", kExitInput,
+       {"key patellar_tendon.stiffness_N_per_mm: expected a finite number, got 'abc'"}},
+      {"S4", "", "", sweep + "--grid patella.height_offset_mm=-6:0:6", kExitInput,
+       {"--grid: patella.height_offset_mm=-6:0:6: the step must be non-zero and go from start towards stop"}},
+      {"S5", "", "", sweep + "--grid patellar_tendon.stiffness_N_per_mm=300,,500", kExitInput,
+       {"--grid: patellar_tendon.stiffness_N_per_mm=300,,500: empty value in the list"}},
+      {"S6", "", "", sweep + "--grid patellar_tendon.stiffness_N_per_mm=-300", kExitInput,
+       {"key patellar_tendon.stiffness_N_per_mm: value -300 out of range: must be > 0"}},
+      {"S7", "", "", sweep + "--sample patella.height_offset_mm=uniform:6:-6 --count 3", kExitInput,
+       {"--sample: patella.height_offset_mm=uniform:6:-6: LOW must be below HIGH"}},
+      {"S8", "", "", sweep + "--sample patella.height_offset_mm=normal:0:0:-6:6 --count 3", kExitInput,
+       {"the standard deviation must be > 0"}},
+      {"S9", "", "", sweep + "--sample patella.height_offset_mm=uniform:-6:6", kExitInput,
+       {"--count: 0: --sample needs --count N >= 1"}},
+      {"S10", "cases.csv", header + "300,abc\n", sweep + "--cases {}", kExitInput,
+       {"key patella.height_offset_mm: expected a finite number, got 'abc'"}},
+      {"S11", "cases.csv", header + "300,2,7\n", sweep + "--cases {}", kExitInput, {"{}: line 2: 3 cells, the header has 2"}},
+      {"S12", "cases.csv", "no.such_key\n1\n", sweep + "--cases {}", kExitInput,
+       {"{}: line 1", "unknown parameter 'no.such_key'"}},
+      {"S13", "cases.csv", header, sweep + "--cases {}", kExitInput, {"{}: no cases below the header"}},
+      {"S14", "", "", sweep + "--grid patella.height_offset_mm=0 --shard 3/2", kExitInput,
+       {"--shard: 3/2: needs 0 <= I < N"}},
+      {"S15", "", "", sweep + "--grid patella.height_offset_mm=0 --sample patella.height_offset_mm=uniform:-6:6",
+       kExitInput, {"give exactly one of --grid, --cases, --sample"}},
+  });
+}
+
 TEST_CASE("bad input catalogue: contradictory run options", "[reliability]") {
   CheckRows({{"C17", "loads.csv", kHeader + kFirstRow, "run --activity sit-down --loads {}", kExitUsage,
               {"--activity excludes --loads"}}});
