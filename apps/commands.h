@@ -14,6 +14,7 @@ inline constexpr int kExitInput = 3;          ///< bad input file or configurati
 inline constexpr int kExitNumerical = 4;      ///< a sample did not converge
 inline constexpr int kExitInternal = 5;       ///< anything else
 inline constexpr int kExitProblemsFound = 6;  ///< a check command found problems
+inline constexpr int kExitMissingTool = 7;    ///< a program it needs (python3, matplotlib) is missing
 
 /// Thrown by a command that finished but must exit with a non-zero code.
 struct CommandExit {
@@ -38,5 +39,7 @@ void AddImplantCommand(CLI::App& app);
 void AddImplantInfoCommand(CLI::App& app);
 /// `kneesim convert`: kinematic conventions (apps/convert_command.cc).
 void AddConvertCommand(CLI::App& app);
+/// `kneesim plot DIR`: figures and report.md of a results or sweep folder (apps/plot_command.cc).
+void AddPlotCommand(CLI::App& app);
 
 }  // namespace kneesim::app

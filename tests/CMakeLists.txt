@@ -41,3 +41,38 @@ target_compile_definitions(kneesim_tests PRIVATE
   KNEESIM_CLI_PATH="$<TARGET_FILE:kneesim_cli>")
 add_dependencies(kneesim_tests kneesim_cli)
 catch_discover_tests(kneesim_tests)
+
+# `kneesim plot` (apps/plot_command.cc, plot/kneesim_plot.py). They need a Python with
+# matplotlib and numpy (tools/debian-packages.txt): python3 on PATH, else Debian's
+# /usr/bin/python3 (PATH may find another Python first, e.g. a pyenv one without them).
+set(KNEESIM_PLOT_PYTHON "")
+foreach(candidate python3 /usr/bin/python3)
+  find_program(_kneesim_python NAMES ${candidate} NO_CACHE)
+  if(_kneesim_python AND NOT KNEESIM_PLOT_PYTHON)
+    execute_process(COMMAND ${_kneesim_python} -c "import matplotlib, numpy"
+      RESULT_VARIABLE _kneesim_no_matplotlib OUTPUT_QUIET ERROR_QUIET)
+    if(_kneesim_no_matplotlib EQUAL 0)
+      set(KNEESIM_PLOT_PYTHON ${_kneesim_python})
+    endif()
+  endif()
+  unset(_kneesim_python)
+endforeach()
+if(NOT KNEESIM_PLOT_PYTHON)
+  message(WARNING "No python3 with matplotlib and numpy: the plot tests will fail "
+                  "(apt-get install python3-matplotlib python3-numpy)")
+  set(KNEESIM_PLOT_PYTHON python3)
+endif()
+set(KNEESIM_PLOT_RUN_DIR "${PROJECT_BINARY_DIR}/test-plot-run")
+# A real short simulation, once, for the plot tests.
+add_test(NAME plot.fixture.sit_down_run
+  COMMAND kneesim_cli run --activity sit-down --quiet --out "${KNEESIM_PLOT_RUN_DIR}")
+set_tests_properties(plot.fixture.sit_down_run PROPERTIES FIXTURES_SETUP plot_run TIMEOUT 900)
+# `kneesim plot` on it: figures and report.md, checked by the Python test below.
+add_test(NAME plot.cli.run_folder COMMAND kneesim_cli plot "${KNEESIM_PLOT_RUN_DIR}")
+set_tests_properties(plot.cli.run_folder PROPERTIES FIXTURES_REQUIRED plot_run FIXTURES_SETUP plot_figures
+  ENVIRONMENT "KNEESIM_PYTHON=${KNEESIM_PLOT_PYTHON}"
+  PASS_REGULAR_EXPRESSION "report: .*test-plot-run/report.md" TIMEOUT 300)
+add_test(NAME plot.python COMMAND ${KNEESIM_PLOT_PYTHON} "${PROJECT_SOURCE_DIR}/plot/test_kneesim_plot.py" -v)
+set_tests_properties(plot.python PROPERTIES FIXTURES_REQUIRED "plot_run;plot_figures"
+  ENVIRONMENT "KNEESIM_PLOT_RUN_DIR=${KNEESIM_PLOT_RUN_DIR};KNEESIM_CLI=$<TARGET_FILE:kneesim_cli>"
+  FAIL_REGULAR_EXPRESSION "skipped" TIMEOUT 900)
