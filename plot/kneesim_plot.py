@@ -667,6 +667,10 @@ def run_report(run, figures):
             e["kneesim"].get("scalar") == "medial_share_at_peak_total_force" for e in published):
         lines.append(f"| medial share of the tibial force at its peak | "
                      f"{fmt(100 * peaks['medial_share_at_peak_total_force'])} % | | | | |")
+    if any("down_sum_at_flexion_deg" in e["kneesim"] for e in published):
+        lines += ["", "The forces going down at a flexion angle are results.csv's medial_force_N + "
+                  "lateral_force_N (magnitudes of the compartments' total forces) interpolated where the "
+                  "downward movement first reaches that angle."]
     if not published:
         lines += ["", f"No published values for activity '{run.activity}'."]
     lines += ["", "Sources: " + "; ".join(f"[{k}] {v}" for k, v in sources.items()), ""]
