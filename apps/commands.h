@@ -41,5 +41,7 @@ void AddImplantInfoCommand(CLI::App& app);
 void AddConvertCommand(CLI::App& app);
 /// `kneesim plot DIR`: figures and report.md of a results or sweep folder (apps/plot_command.cc).
 void AddPlotCommand(CLI::App& app);
+/// `kneesim plot DIR` as a function (kneesim run --plot); throws CommandExit as the command does.
+void PlotFolder(const std::string& dir);
 
 }  // namespace kneesim::app

@@ -155,6 +155,8 @@ void Plot(const PlotOptions& o) {
 
 }  // namespace
 
+void PlotFolder(const std::string& dir) { Plot(PlotOptions{dir, ""}); }
+
 void AddPlotCommand(CLI::App& app) {
   auto options = std::make_shared<PlotOptions>();
   CLI::App* plot = app.add_subcommand(

@@ -80,6 +80,8 @@ void Run(const RunOptions& o) {
   }
   std::cout << "  results: " << (request.output_dir / "results.csv").string() << ", "
             << (request.output_dir / "summary.json").string() << "\n";
+  // An incomplete run is plotted too (marked so): its samples are worth a look.
+  if (o.plot) PlotFolder(request.output_dir.string());
   if (!outcome.complete) {
     std::cerr << "kneesim: numerical failure: " << outcome.error << "\n";
     throw CommandExit{kExitNumerical};
@@ -99,6 +101,7 @@ void AddRunCommand(CLI::App& app) {
                 "write ParaView files (contact pressure on every part, tendons and ligaments) into OUT/vtk, "
                 "with OUT/vtk/knee.pvd as the time series; every 10th sample");
   run->add_option("--vtk-every", options->vtk_every, "ParaView files of every N-th sample (implies --vtk; 1: all)");
+  run->add_flag("--plot", options->plot, "then draw the figures and report.md (as kneesim plot OUT does)");
   run->add_flag("--resume", options->resume,
                 "continue the run in --out from its checkpoint (a run killed or failed partway); the same "
                 "implant, loads and model parameters are needed, solver.* settings may differ");

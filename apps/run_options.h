@@ -25,6 +25,7 @@ struct RunOptions {
   bool quiet = false;
   bool resume = false;  ///< kneesim run only
   bool vtk = false;     ///< kneesim run only
+  bool plot = false;    ///< kneesim run only
   int vtk_every = 0;    ///< kneesim run only; 0: every sample when vtk
 };
 
