@@ -12,6 +12,7 @@ add_executable(kneesim_cli
   implant_command.cc
   implant_info_command.cc
   convert_command.cc
+  export_command.cc
 )
 set_target_properties(kneesim_cli PROPERTIES OUTPUT_NAME kneesim
   RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

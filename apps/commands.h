@@ -38,5 +38,7 @@ void AddImplantCommand(CLI::App& app);
 void AddImplantInfoCommand(CLI::App& app);
 /// `kneesim convert`: kinematic conventions (apps/convert_command.cc).
 void AddConvertCommand(CLI::App& app);
+/// `kneesim export RESULTS_DIR`: a results folder as OpenSim files (apps/export_command.cc).
+void AddExportCommand(CLI::App& app);
 
 }  // namespace kneesim::app

@@ -48,6 +48,8 @@ add_library(kneesim
   # output: results tables, summaries
   output/results_table.cc
   output/run_summary.cc
+  output/results_csv_reader.cc
+  output/opensim_export.cc
   # config: the configuration file
   config/parameter_registry.cc
   config/configuration.cc

@@ -32,6 +32,8 @@ add_executable(kneesim_tests
   workflow/knee_validation_test.cc
   workflow/simulation_run_test.cc
   workflow/parameter_sweep_test.cc
+  output/results_csv_reader_test.cc
+  output/opensim_export_test.cc
 )
 target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_warnings Catch2::Catch2)
 target_compile_definitions(kneesim_tests PRIVATE
