@@ -10,6 +10,7 @@
 #include "kneesim/common/error.h"
 #include "kneesim/common/units.h"
 #include "kneesim/math/cardan_angles.h"
+#include "kneesim/math/patellofemoral_kinematics.h"
 #include "kneesim/math/rotation_conventions.h"
 
 namespace kneesim {
@@ -162,6 +163,9 @@ OpenSimStorage MakeOpenSimKinematics(const ResultsTable& table) {
   const auto R_FP_columns = FindMatrixColumns(table, "R_FP");
   const auto p_GI_columns = FindVectorColumns(table, "p_GI", "mm");
   const auto p_FP_columns = FindVectorColumns(table, "p_FP", "mm");
+  const std::array<std::size_t, 3> angle_columns = {table.FindColumn("patella_flexion_deg"),
+                                                    table.FindColumn("patella_spin_deg"),
+                                                    table.FindColumn("patella_tilt_deg")};
 
   OpenSimStorage storage;
   storage.name = "kneesim_kinematics";
@@ -176,18 +180,27 @@ OpenSimStorage MakeOpenSimKinematics(const ResultsTable& table) {
        "(+ internal).",
        "knee_tx_r knee_ty_r knee_tz_r: tibia translation relative to the femur in femoral axes; both joint frames at",
        "  the femoral centre C at rest (zero in the reference pose); from p_GI and R_GF.",
-       "pf_flex_r pf_rot_r pf_tilt_r: kneesim flexion-spin-tilt (cardan XYZ of R_FP, relative to the first sample):",
+       "pf_flex_r pf_rot_r pf_tilt_r: kneesim flexion-spin-tilt (cardan XYZ of R_FP, relative to the first solved",
+       "  sample of the run, the reference of the patella_*_deg columns):",
        "  pf_flex_r is -patella_flexion_deg, pf_rot_r is patella_spin_deg, pf_tilt_r is patella_tilt_deg.",
        "pf_tx_r pf_ty_r pf_tz_r: patella centre from C in femoral axes (p_FP)."});
   storage.columns = {"time",    "knee_flex_r", "knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r", "knee_tz_r",
                      "pf_flex_r", "pf_rot_r",  "pf_tilt_r",  "pf_tx_r",    "pf_ty_r",   "pf_tz_r"};
 
+  // kneesim's patellar angles are relative to the first solved sample, which need
+  // not be the first row (a flexed first sample is approached from full extension):
+  // the first row's angles give that reference, R_FP0 = R_rel^T R_FP.
   RotationMatrix R_FP0 = RotationMatrix::Identity();
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const RowCells cells(table, r);
     const RotationMatrix R_GF = cells.GetRotation(R_GF_columns, "R_GF");
     const RotationMatrix R_FP = cells.GetRotation(R_FP_columns, "R_FP");
-    if (r == 0) R_FP0 = R_FP;  // the reference of kneesim's patellar angles
+    if (r == 0) {
+      const PatellofemoralAngles first{cells.Get(angle_columns[0]) * units::kDegree,
+                                       cells.Get(angle_columns[1]) * units::kDegree,
+                                       cells.Get(angle_columns[2]) * units::kDegree};
+      R_FP0 = MakePatellofemoralRotation(first).transpose() * R_FP;
+    }
     const Vector3 p_GI = cells.GetVector(p_GI_columns) * units::kMillimetre;
     const Vector3 p_FP = cells.GetVector(p_FP_columns) * units::kMillimetre;
     OpenSimKneeCoordinates c;

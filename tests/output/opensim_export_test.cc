@@ -22,6 +22,7 @@
 #include "kneesim/implant/implant_description_io.h"
 #include "kneesim/loads/load_series_reader.h"
 #include "kneesim/math/angle_sequence.h"
+#include "kneesim/math/patellofemoral_kinematics.h"
 #include "kneesim/math/rotation.h"
 #include "kneesim/output/opensim_export.h"
 #include "kneesim/output/results_csv_reader.h"
@@ -266,11 +267,38 @@ TEST_CASE("Round trip: a pose built from known OpenSim coordinates exports those
   CHECK(Value(mot, 1, "pf_tx_r") == Approx(pf_t.x()).margin(kFileLengthTolerance_m));
   CHECK(Value(mot, 1, "pf_ty_r") == Approx(pf_t.y()).margin(kFileLengthTolerance_m));
   CHECK(Value(mot, 1, "pf_tz_r") == Approx(pf_t.z()).margin(kFileLengthTolerance_m));
-  // At the reference sample the patellar angles are zero; its centre is 50 mm anterior.
+  // At the reference (here the first row: its patella_*_deg are 0) the patellar
+  // angles are zero; its centre is 50 mm anterior.
   for (const char* name : {"pf_flex_r", "pf_rot_r", "pf_tilt_r"})
     CHECK(std::abs(Value(mot, 0, name)) < kFileAngleToleranceDeg);
   CHECK(Value(mot, 0, "pf_tx_r") == Approx(0.05).margin(kFileLengthTolerance_m));
   CHECK(Value(mot, 0, "knee_flex_r") == Approx(0.01 / kDegree).margin(kFileAngleToleranceDeg));
+}
+
+TEST_CASE("The patellar angles keep kneesim's reference when the first row is not it (flexed start)",
+          "[output][opensim]") {
+  // The run's reference R_ref (full extension, solved before the first row) is not
+  // in the table; each row carries its angles relative to it, as kneesim writes them.
+  const RotationMatrix R_ref = RotX(0.1) * RotY(0.02) * RotZ(-0.03);
+  const PatellofemoralAngles a{-0.5, 0.02, -0.15}, b{-0.3, 0.01, -0.1};
+  std::vector<SampleResult> rows;
+  double time = 0;
+  for (const PatellofemoralAngles& angles : {a, b}) {
+    SampleResult r = MakeSample(int(rows.size()), time, RotX(1.5), Vector3::Zero(),
+                                MakePatellofemoralRotation(angles) * R_ref, Vector3(0, 0.04, -0.02));
+    r.kinematics.patella_flexion = angles.flexion;
+    r.kinematics.patella_spin = angles.spin;
+    r.kinematics.patella_tilt = angles.tilt;
+    rows.push_back(r);
+    time += 0.01;
+  }
+  const OpenSimStorage mot = MakeOpenSimKinematics(WriteAndRead("flexed_start.csv", rows));
+  const PatellofemoralAngles* expected[] = {&a, &b};
+  for (std::size_t r = 0; r < 2; ++r) {
+    CHECK(Value(mot, r, "pf_flex_r") == Approx(-expected[r]->flexion / kDegree).margin(kFileAngleToleranceDeg));
+    CHECK(Value(mot, r, "pf_rot_r") == Approx(expected[r]->spin / kDegree).margin(kFileAngleToleranceDeg));
+    CHECK(Value(mot, r, "pf_tilt_r") == Approx(expected[r]->tilt / kDegree).margin(kFileAngleToleranceDeg));
+  }
 }
 
 TEST_CASE("Translations: kneesim mm in G become OpenSim m along anterior, superior, lateral",
@@ -472,6 +500,40 @@ TEST_CASE("kneesim export of a real sit-down run: knee_flex_r follows flexion_de
   // The run flexed the knee, and the tibia bears load (compression is +y).
   CHECK(max_flexion_deg > 20);
   CHECK(sto.rows.back()[col(sto, "tf_contact_force_y")] > 0);
+}
+
+TEST_CASE("Export of a run that starts flexed: pf angles equal the CSV's, referenced to full extension",
+          "[output][opensim][slow]") {
+  // Sit-down from its sample 100 (12.7 deg), 20 samples: kneesim approaches the
+  // first sample from full extension (as for stand-up, which starts at 90 deg), so
+  // the patellar reference is not a row of results.csv.
+  const fs::path root(KNEESIM_SOURCE_DIR);
+  const fs::path run_dir = TempDir() / "flexed-start";
+  RunRequest request;
+  request.implant = ReadImplantDescription(root / "meshes" / "kneesim-uc-size4" / "implant.toml");
+  request.loads = ReadLoadSeries(root / "loads" / "sit_down.csv", LoadReadOptions{});
+  auto& samples = request.loads.samples;
+  samples.erase(samples.begin(), samples.begin() + 100);
+  samples.resize(20);
+  request.activity = "sit-down";
+  request.output_dir = run_dir;
+  REQUIRE(RunSimulation(request).complete);
+  const ResultsTable csv = ReadResultsCsv(run_dir / "results.csv");
+  const OpenSimStorage mot = MakeOpenSimKinematics(csv);
+  REQUIRE(mot.rows.size() == csv.rows.size());
+  // The reference is not the first row: the first row's patella has flexed.
+  CHECK(std::abs(csv.rows[0][csv.FindColumn("patella_flexion_deg")]) > 2);
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    INFO("row " << r);
+    CHECK(Value(mot, r, "knee_flex_r") ==
+          Approx(csv.rows[r][csv.FindColumn("flexion_deg")]).margin(kFileAngleToleranceDeg));
+    CHECK(Value(mot, r, "pf_flex_r") ==
+          Approx(-csv.rows[r][csv.FindColumn("patella_flexion_deg")]).margin(kFileAngleToleranceDeg));
+    CHECK(Value(mot, r, "pf_rot_r") ==
+          Approx(csv.rows[r][csv.FindColumn("patella_spin_deg")]).margin(kFileAngleToleranceDeg));
+    CHECK(Value(mot, r, "pf_tilt_r") ==
+          Approx(csv.rows[r][csv.FindColumn("patella_tilt_deg")]).margin(kFileAngleToleranceDeg));
+  }
 }
 
 TEST_CASE("kneesim export names a folder without results.csv and exits 3", "[output][opensim][bad-input]") {

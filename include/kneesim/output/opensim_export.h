@@ -33,8 +33,11 @@
 //           the reference pose (R_GF = I, p_GI = 0). The tibia in the femur is
 //           R_FT = R_GF^T and its origin moves by p = R_GF^T p_GI (C is fixed in G).
 //   pf_r    parent F; child: the patella frame P re-oriented so that it is parallel
-//           to F at the first sample (kneesim's reference of the patellar angles),
-//           origin at the patella centre, so p = p_FP (from C, in F).
+//           to F at kneesim's reference of the patellar angles (the first solved
+//           sample: full extension, also for a flexed first row, which is approached
+//           from extension), origin at the patella centre, so p = p_FP (from C, in F).
+//           The reference R_FP0 is recovered from the first row: R_rel^T R_FP, R_rel
+//           made from its patella_*_deg columns.
 // Hence, with "in O" meaning a rotation R re-expressed in OpenSim axes, R_OG R R_OG^T:
 //   knee_flex_r, knee_add_r, knee_rot_r  = (-a1, a2, a3) of the intrinsic ZXY Cardan
 //     angles of R_FT in O. Because R_GF = Rz(psi) Ry(phi) Rx(theta) (Grood-Suntay,
@@ -45,7 +48,7 @@
 //     relative to the femur along the femoral axes (anterior, superior, lateral).
 //   pf_flex_r, pf_rot_r, pf_tilt_r  = (-a1, a2, a3) of the ZXY angles of R_FP R_FP0^T
 //     in O: equal to (-patella_flexion_deg, patella_spin_deg, patella_tilt_deg), the
-//     kneesim flexion-spin-tilt (cardan:XYZ) relative to the first sample.
+//     kneesim flexion-spin-tilt (cardan:XYZ) relative to the reference.
 //   pf_tx_r, pf_ty_r, pf_tz_r  = R_OG p_FP (m): the patella centre from C in F.
 // Forces: every vector is mapped with R_OG and keeps kneesim's sense (the tibial
 // contact force and moment are those on the femur, compression +y in O).
@@ -99,7 +102,8 @@ void WriteOpenSimStorage(const OpenSimStorage& storage, std::ostream& out);
 
 /// kinematics.mot: time (s) and the twelve knee coordinates (deg, m) of every row
 /// of `table` (a results.csv: needs time_s, R_GF_11..33, p_GI_*_mm, R_FP_11..33,
-/// p_FP_*_mm). Throws InputError naming the table's file, the line and the column
+/// p_FP_*_mm and, for the patellar reference, the first row's patella_flexion_deg,
+/// patella_spin_deg, patella_tilt_deg). Throws InputError naming the table's file, the line and the column
 /// for a missing column, a non-finite value, a matrix that is not a rotation, a
 /// time that does not increase, or an empty table.
 OpenSimStorage MakeOpenSimKinematics(const ResultsTable& table);
