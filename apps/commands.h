@@ -43,5 +43,7 @@ void AddConvertCommand(CLI::App& app);
 void AddPlotCommand(CLI::App& app);
 /// `kneesim plot DIR` as a function (kneesim run --plot); throws CommandExit as the command does.
 void PlotFolder(const std::string& dir);
+/// `kneesim export RESULTS_DIR`: a results folder as OpenSim files (apps/export_command.cc).
+void AddExportCommand(CLI::App& app);
 
 }  // namespace kneesim::app

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   AddImplantInfoCommand(app);
   AddConvertCommand(app);
   AddPlotCommand(app);
+  AddExportCommand(app);
   // An unknown subcommand would only be reported as "A subcommand is required"; name it.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string name = argv[1];

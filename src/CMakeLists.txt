@@ -50,6 +50,8 @@ add_library(kneesim
   output/run_summary.cc
   output/vtk_polydata.cc
   output/knee_vtk_writer.cc
+  output/results_csv_reader.cc
+  output/opensim_export.cc
   # config: the configuration file
   config/parameter_registry.cc
   config/configuration.cc

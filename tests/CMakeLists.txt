@@ -35,6 +35,8 @@ add_executable(kneesim_tests
   workflow/run_checkpoint_test.cc
   workflow/moment_regression_test.cc
   apps/run_resume_test.cc
+  output/results_csv_reader_test.cc
+  output/opensim_export_test.cc
 )
 target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_warnings Catch2::Catch2)
 target_compile_definitions(kneesim_tests PRIVATE
