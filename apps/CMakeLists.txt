@@ -1,4 +1,11 @@
 # The kneesim command line. Uses only the public API in include/kneesim.
+
+# The Slurm job-array scripts of `kneesim sweep --slurm-array`: a library of its own so
+# that tests/apps/slurm_script_test.cc tests the generation and the quoting directly.
+add_library(kneesim_cli_slurm STATIC slurm_script.cc)
+target_include_directories(kneesim_cli_slurm PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(kneesim_cli_slurm PRIVATE kneesim::kneesim kneesim_warnings)
+
 add_executable(kneesim_cli
   main.cc
   resources.cc
@@ -15,7 +22,7 @@ add_executable(kneesim_cli
 )
 set_target_properties(kneesim_cli PROPERTIES OUTPUT_NAME kneesim
   RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
-target_link_libraries(kneesim_cli PRIVATE kneesim::kneesim kneesim_warnings CLI11::CLI11
+target_link_libraries(kneesim_cli PRIVATE kneesim::kneesim kneesim_cli_slurm kneesim_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
 target_compile_definitions(kneesim_cli PRIVATE KNEESIM_VERSION="${PROJECT_VERSION}"
   KNEESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KNEESIM_DEFAULT_SHARED_DIR="${KNEESIM_SHARED_DIR}")

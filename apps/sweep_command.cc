@@ -2,15 +2,20 @@
 //   kneesim sweep [run options] (--grid KEY=VALUES ... | --cases FILE.csv |
 //                  --sample KEY=DIST ... --count N [--seed S]) --out DIR
 //                 [--workers N] [--shard I/N]
+//   kneesim sweep [run options] (--grid ... | --cases ... | --sample ...) --out DIR
+//                 --slurm-array N [--slurm-option=--partition=x ...]
 //   kneesim sweep merge --out DIR SHARD_DIR...
 // VALUES: v1,v2,... or start:step:stop. DIST: uniform:LOW:HIGH or
 // normal:MEAN:SD:LOW:HIGH. Every case gets a results folder DIR/cases/HASH; DIR/summary.csv
 // has one row per case. Exit code 0 when every case completed, 4 when any failed (its
-// row says why; the others ran).
+// row says why; the others ran). With --slurm-array no case runs: the options are
+// checked as for a sweep, then DIR/slurm/ gets a job array of N shards, a merge job and
+// submit.sh (apps/slurm_script.h).
 
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -21,6 +26,7 @@
 #include "kneesim/output/run_summary.h"
 #include "kneesim/workflow/parameter_sweep.h"
 #include "run_options.h"
+#include "slurm_script.h"
 
 namespace kneesim::app {
 namespace {
@@ -34,6 +40,8 @@ struct SweepOptions {
   std::string shard = "0/1";
   std::vector<std::string> merge_inputs;
   std::string merge_out;
+  int slurm_array = 0;  ///< --slurm-array N: write the Slurm job-array scripts instead of running
+  std::vector<std::string> slurm_options;
 };
 
 void ParseShard(const std::string& text, int* index, int* count) {
@@ -49,7 +57,9 @@ void ParseShard(const std::string& text, int* index, int* count) {
     throw InputError("--shard", text, "needs 0 <= I < N");
 }
 
-void RunSweepCommand(const RunOptions& run, const SweepOptions& o) {
+// Checks the options as a sweep does and returns the request (every case's
+// assignments checked). Throws InputError naming the bad option.
+SweepRequest BuildSweepRequest(const RunOptions& run, const SweepOptions& o) {
   if (run.out.empty()) throw InputError("--out", "", "kneesim sweep needs --out DIR");
   const int sources = int(!o.grid.empty()) + int(!o.cases.empty()) + int(!o.sample.empty());
   if (sources != 1) throw InputError("kneesim sweep", "", "give exactly one of --grid, --cases, --sample");
@@ -70,6 +80,11 @@ void RunSweepCommand(const RunOptions& run, const SweepOptions& o) {
     for (const std::string& s : o.sample) distributions.push_back(ParseSweepDistribution(s, "--sample"));
     request.cases = MakeRandomCases(distributions, o.count, o.seed);
   }
+  return request;
+}
+
+void RunSweepCommand(const RunOptions& run, const SweepOptions& o) {
+  SweepRequest request = BuildSweepRequest(run, o);
   const bool terminal = !run.quiet && isatty(STDERR_FILENO);
   std::cerr << "kneesim sweep: " << request.cases.size() << " cases (shard " << o.shard << ") of "
             << request.base.activity << " on " << request.base.implant.name << " -> " << run.out << "\n";
@@ -88,6 +103,73 @@ void RunSweepCommand(const RunOptions& run, const SweepOptions& o) {
   for (const SweepCaseResult& r : results)
     if (r.status != "complete") std::cerr << "  case " << r.index << " (" << r.key << ") " << r.status << ": " << r.error << "\n";
   if (failed > 0) throw CommandExit{kExitNumerical};
+}
+
+std::string Absolute(const std::string& path) {
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+// The run and case options of this sweep as arguments of `kneesim sweep`, every file
+// by its absolute path, so that an array task started in any folder runs the same
+// cases. (A case's folder name hashes its input paths: these cases get other folders
+// than the same sweep given relative paths.)
+std::vector<std::string> SweepArguments(const RunOptions& run, const SweepOptions& o) {
+  std::vector<std::string> a;
+  auto add = [&a](const std::string& option, const std::string& value) {
+    a.push_back(option);
+    a.push_back(value);
+  };
+  if (!run.loads.empty())
+    add("--loads", Absolute(run.loads));
+  else
+    add("--activity", run.activity);
+  // The implant: a name (gc6, generated:SIZE, a committed kneesim-uc-sizeN) or a file.
+  const bool implant_is_name = run.implant == "gc6" || run.implant.rfind("generated:", 0) == 0 ||
+                               !std::filesystem::exists(run.implant);
+  add("--implant", implant_is_name ? run.implant : Absolute(run.implant));
+  if (!run.config.empty()) add("--config", Absolute(run.config));
+  for (const std::string& set : run.sets) add("--set", set);
+  char body_weight[64];  // shortest text that reads back as the same double
+  const auto written = std::to_chars(body_weight, body_weight + sizeof body_weight, run.body_weight_N);
+  add("--body-weight-N", std::string(body_weight, written.ptr));
+  add("--side", run.side);
+  add("--force-on", run.force_on);
+  for (const std::string& g : o.grid) add("--grid", g);
+  if (!o.cases.empty()) add("--cases", Absolute(o.cases));
+  for (const std::string& s : o.sample) add("--sample", s);
+  if (!o.sample.empty()) {
+    add("--count", std::to_string(o.count));
+    add("--seed", std::to_string(o.seed));
+  }
+  return a;
+}
+
+// --slurm-array N: checks the sweep as RunSweep would, then writes DIR/slurm/.
+void WriteSlurmArray(const RunOptions& run, const SweepOptions& o) {
+  const std::string n = std::to_string(o.slurm_array);
+  if (o.slurm_array < 1) throw InputError("--slurm-array", n, "needs N >= 1 array tasks");
+  if (o.shard != "0/1")
+    throw InputError("--shard", o.shard, "--slurm-array " + n + " makes the shards itself; drop --shard");
+  if (o.workers != 0)
+    throw InputError("--workers", std::to_string(o.workers),
+                     "array tasks use ${SLURM_CPUS_PER_TASK:-1} workers; ask for CPUs with "
+                     "--slurm-option=--cpus-per-task=N instead");
+  const SweepRequest request = BuildSweepRequest(run, o);
+  for (const SweepCase& sweep_case : request.cases) CalcSweepCaseKey(request.base, sweep_case);  // checks every assignment
+  if (o.slurm_array > int(request.cases.size()))
+    throw InputError("--slurm-array", n,
+                     "more array tasks than the sweep's " + std::to_string(request.cases.size()) + " cases");
+  SlurmArrayPlan plan;
+  plan.kneesim_path = std::filesystem::read_symlink("/proc/self/exe");
+  plan.sweep_dir = Absolute(run.out);
+  plan.sweep_arguments = SweepArguments(run, o);
+  plan.task_count = o.slurm_array;
+  plan.sbatch_options = o.slurm_options;
+  const std::filesystem::path slurm_dir = WriteSlurmArrayScripts(plan);
+  std::cout << "kneesim sweep: " << request.cases.size() << " cases in " << n << " Slurm array tasks; scripts in "
+            << slurm_dir.string() << "\n  submit: bash " << (slurm_dir / "submit.sh").string()
+            << "  (prints ARRAY_JOB_ID MERGE_JOB_ID; the merged summary: "
+            << (plan.sweep_dir / "summary.csv").string() << ")\n";
 }
 
 void MergeShards(const SweepOptions& o) {
@@ -120,8 +202,16 @@ void AddSweepCommand(CLI::App& app) {
   merge->add_option("--out", options->merge_out, "merged sweep folder")->required();
   merge->add_option("shards", options->merge_inputs, "the shards' sweep folders")->required();
   merge->callback([options] { MergeShards(*options); });
-  sweep->callback([sweep, run, options] {
+  CLI::Option* slurm_array = sweep->add_option("--slurm-array", options->slurm_array,
+                    "write DIR/slurm/: a Slurm job array of N shard tasks, a merge job and submit.sh "
+                    "(runs no case)");
+  sweep->add_option("--slurm-option", options->slurm_options,
+                    "an sbatch option for both jobs, written --slurm-option=--partition=x (repeatable)");
+  sweep->callback([sweep, slurm_array, run, options] {
     if (sweep->got_subcommand("merge")) return;
+    if (slurm_array->count() > 0) return WriteSlurmArray(*run, *options);
+    if (!options->slurm_options.empty())
+      throw InputError("--slurm-option", options->slurm_options.front(), "only goes with --slurm-array N");
     RunSweepCommand(*run, *options);
   });
 }

@@ -28,12 +28,13 @@ add_executable(kneesim_tests
   loads/activity_reconstruction_test.cc
   apps/loads_commands_test.cc
   apps/bad_input_catalogue_test.cc
+  apps/slurm_script_test.cc
   config/configuration_test.cc
   workflow/knee_validation_test.cc
   workflow/simulation_run_test.cc
   workflow/parameter_sweep_test.cc
 )
-target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_warnings Catch2::Catch2)
+target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_cli_slurm kneesim_warnings Catch2::Catch2)
 target_compile_definitions(kneesim_tests PRIVATE
   KNEESIM_SHARED_DIR="${KNEESIM_SHARED_DIR}"
   KNEESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
