@@ -1,6 +1,8 @@
 // The Slurm job-array scripts of `kneesim sweep --slurm-array N` (see slurm_script.h).
 #include "slurm_script.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 
@@ -21,6 +23,13 @@ std::string GeneratedBy(const SlurmArrayPlan& plan) {
 // "name=QUOTED" lines that the scripts' commands refer to as "$name".
 std::string Assign(const std::string& name, const std::string& value) {
   return name + "=" + QuoteForBash(value) + "\n";
+}
+
+// "export NAME=QUOTED" lines of the plan's environment.
+std::string Exports(const SlurmArrayPlan& plan) {
+  std::string lines;
+  for (const auto& [name, value] : plan.environment) lines += "export " + Assign(name, value);
+  return lines;
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
@@ -57,6 +66,13 @@ std::string EscapeSlurmFilenamePattern(const std::string& path) {
 SlurmArrayScripts MakeSlurmArrayScripts(const SlurmArrayPlan& plan) {
   const std::string n = std::to_string(plan.task_count);
   if (!(plan.task_count >= 1)) throw InputError("--slurm-array", n, "needs N >= 1 array tasks");
+  for (const auto& [name, value] : plan.environment) {
+    const bool valid = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
+                       std::all_of(name.begin(), name.end(), [](char c) {
+                         return c == '_' || std::isalnum(static_cast<unsigned char>(c));
+                       });
+    KNEESIM_DEMAND(valid);  // the names come from the command line's code, not from the user
+  }
   for (const std::string& option : plan.sbatch_options)
     if (option.empty() || option[0] != '-')
       throw InputError("--slurm-option", option,
@@ -84,7 +100,7 @@ SlurmArrayScripts MakeSlurmArrayScripts(const SlurmArrayPlan& plan) {
         << "#SBATCH --open-mode=append\n"
         << "set -euo pipefail\n"
         << ": \"${SLURM_ARRAY_TASK_ID:?runs as a task of a Slurm job array: submit it with submit.sh}\"\n"
-        << Assign("kneesim", plan.kneesim_path.string()) << Assign("sweep_dir", dir)
+        << Exports(plan) << Assign("kneesim", plan.kneesim_path.string()) << Assign("sweep_dir", dir)
         << "exec \"$kneesim\" sweep \\\n";
   // An option and its value on one line (cosmetic: a line per argument starting with '-').
   for (std::size_t i = 0; i < plan.sweep_arguments.size(); ++i) {
@@ -108,7 +124,8 @@ SlurmArrayScripts MakeSlurmArrayScripts(const SlurmArrayPlan& plan) {
         << "# was cancelled or killed) makes it fail, naming that file.\n"
         << "#SBATCH --job-name=kneesim-sweep-merge\n"
         << "set -euo pipefail\n"
-        << Assign("kneesim", plan.kneesim_path.string()) << Assign("sweep_dir", dir) << "shards=()\n"
+        << Exports(plan) << Assign("kneesim", plan.kneesim_path.string()) << Assign("sweep_dir", dir)
+        << "shards=()\n"
         << "for ((task = 0; task < " << n << "; ++task)); do shards+=(\"$sweep_dir/shards/$task\"); done\n"
         << "exec \"$kneesim\" sweep merge --out \"$sweep_dir\" \"${shards[@]}\"\n";
   scripts.merge_sbatch = merge.str();
@@ -128,6 +145,13 @@ SlurmArrayScripts MakeSlurmArrayScripts(const SlurmArrayPlan& plan) {
          << Assign("slurm_dir", slurm_dir.string())
          << Assign("log_pattern_dir", EscapeSlurmFilenamePattern((slurm_dir / "logs").string()))
          << "sbatch_options=(";
+  for (const auto& [name, value] : plan.environment) {
+    const bool valid = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
+                       std::all_of(name.begin(), name.end(), [](char c) {
+                         return c == '_' || std::isalnum(static_cast<unsigned char>(c));
+                       });
+    KNEESIM_DEMAND(valid);  // the names come from the command line's code, not from the user
+  }
   for (const std::string& option : plan.sbatch_options) submit << " " << QuoteForBash(option);
   submit << " )\n"
          << "mkdir -p \"$slurm_dir/logs\"\n"

@@ -16,6 +16,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kneesim::app {
@@ -36,6 +37,9 @@ struct SlurmArrayPlan {
   /// The arguments after `kneesim sweep` that choose the run and the cases (absolute
   /// paths), without --out, --shard and --workers, which the array task adds.
   std::vector<std::string> sweep_arguments;
+  /// NAME=value exported by the array and merge scripts before kneesim runs (the
+  /// KNEESIM_* variables the sweep was checked with), whatever the submitting shell has.
+  std::vector<std::pair<std::string, std::string>> environment;
   int task_count = 1;                       ///< N: array tasks 0..N-1, one shard each
   std::vector<std::string> sbatch_options;  ///< given to both sbatch calls, e.g. "--partition=x"
 };

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -57,8 +58,8 @@ void ParseShard(const std::string& text, int* index, int* count) {
     throw InputError("--shard", text, "needs 0 <= I < N");
 }
 
-// Checks the options as a sweep does and returns the request (every case's
-// assignments checked). Throws InputError naming the bad option.
+// Checks the options as a sweep does and returns the request (RunSweep then checks
+// every case's assignments). Throws InputError naming the bad option.
 SweepRequest BuildSweepRequest(const RunOptions& run, const SweepOptions& o) {
   if (run.out.empty()) throw InputError("--out", "", "kneesim sweep needs --out DIR");
   const int sources = int(!o.grid.empty()) + int(!o.cases.empty()) + int(!o.sample.empty());
@@ -163,6 +164,10 @@ void WriteSlurmArray(const RunOptions& run, const SweepOptions& o) {
   plan.kneesim_path = std::filesystem::read_symlink("/proc/self/exe");
   plan.sweep_dir = Absolute(run.out);
   plan.sweep_arguments = SweepArguments(run, o);
+  // Where the shipped loads, meshes and the Grand Challenge 6 implant were found
+  // (apps/resources.cc): the same for the tasks, whatever the submitting shell has.
+  for (const char* name : {"KNEESIM_DATA_DIR", "KNEESIM_SHARED_DIR"})
+    if (const char* value = std::getenv(name)) plan.environment.emplace_back(name, value);
   plan.task_count = o.slurm_array;
   plan.sbatch_options = o.slurm_options;
   const std::filesystem::path slurm_dir = WriteSlurmArrayScripts(plan);

@@ -34,9 +34,10 @@ struct Process {
 // Environment changes for a child: NAME=value, or NAME unset when value is null.
 using Environment = std::vector<std::pair<std::string, const char*>>;
 
-// Runs argv[0] with `argv` (no shell in between), standard output and error to files.
+// Runs argv[0] with `argv` (no shell in between) in folder `cwd` (empty: this one),
+// standard output and error to files.
 Process RunProcess(const std::vector<std::string>& argv, const Environment& environment,
-                   const test::ScratchDir& scratch) {
+                   const test::ScratchDir& scratch, const fs::path& cwd = {}) {
   const fs::path out = scratch / "process.out", err = scratch / "process.err";
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
@@ -49,7 +50,7 @@ Process RunProcess(const std::vector<std::string>& argv, const Environment& envi
     }
     const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (out_fd < 0 || err_fd < 0) ::_exit(126);
+    if (out_fd < 0 || err_fd < 0 || (!cwd.empty() && ::chdir(cwd.c_str()) != 0)) ::_exit(126);
     ::dup2(out_fd, STDOUT_FILENO);
     ::dup2(err_fd, STDERR_FILENO);
     std::vector<char*> args;
@@ -93,9 +94,10 @@ fs::path WriteScript(const fs::path& path, const std::string& text) {
   return path;
 }
 
-// A stand-in for kneesim that prints the arguments it was given, each followed by NUL.
+// A stand-in for kneesim that prints KNEESIM_DATA_DIR ("unset" when unset) and the
+// arguments it was given, each followed by NUL.
 fs::path WriteRecordingProgram(const fs::path& path) {
-  return WriteScript(path, "#!/bin/bash\nprintf '%s\\0' \"$@\"\n");
+  return WriteScript(path, "#!/bin/bash\nprintf '%s\\0' \"${KNEESIM_DATA_DIR-unset}\" \"$@\"\n");
 }
 
 app::SlurmArrayPlan HostilePlan(const test::ScratchDir& scratch) {
@@ -107,6 +109,7 @@ app::SlurmArrayPlan HostilePlan(const test::ScratchDir& scratch) {
   plan.sweep_dir = base / "sweep out";
   plan.sweep_arguments = {"--activity", "sit-down", "--grid", "patella.height_offset_mm=-2,2",
                           "--set",      "it's=$(id) \"x\"\n`y`"};
+  plan.environment = {{"KNEESIM_DATA_DIR", "/data dir/it's $HOME"}};
   plan.task_count = 3;
   plan.sbatch_options = {"--partition=debug", "--comment=two words and a 'quote'"};
   return plan;
@@ -147,11 +150,14 @@ TEST_CASE("The array script declares 0..N-1 and task I runs shard I/N with the s
   CHECK(sweep.rfind("\n#SBATCH") < sweep.find("\nset -euo pipefail\n"));
 
   const std::string shard_dir = (plan.sweep_dir / "shards" / "2").string();
-  std::vector<std::string> expected = {"sweep"};
+  // The environment the sweep was checked with, then the arguments; the submitting
+  // shell's KNEESIM_DATA_DIR does not count.
+  std::vector<std::string> expected = {plan.environment[0].second, "sweep"};
   expected.insert(expected.end(), plan.sweep_arguments.begin(), plan.sweep_arguments.end());
   for (const char* a : {"--shard", "2/3", "--out", shard_dir.c_str(), "--workers", "4"}) expected.push_back(a);
 
-  const Process task = RunBash(sweep, {{"SLURM_ARRAY_TASK_ID", "2"}, {"SLURM_CPUS_PER_TASK", "4"}}, scratch);
+  const Process task = RunBash(
+      sweep, {{"SLURM_ARRAY_TASK_ID", "2"}, {"SLURM_CPUS_PER_TASK", "4"}, {"KNEESIM_DATA_DIR", "/elsewhere"}}, scratch);
   INFO(task.err);
   CHECK(task.exit_code == 0);
   CHECK(SplitNul(task.out) == expected);
@@ -184,7 +190,7 @@ TEST_CASE("The merge script names every shard folder, and submit.sh queues it af
   INFO(merge.err);
   CHECK(merge.exit_code == 0);
   const std::string dir = plan.sweep_dir.string();
-  CHECK(SplitNul(merge.out) == std::vector<std::string>{"sweep", "merge", "--out", dir, dir + "/shards/0",
+  CHECK(SplitNul(merge.out) == std::vector<std::string>{plan.environment[0].second, "sweep", "merge", "--out", dir, dir + "/shards/0",
                                                         dir + "/shards/1", dir + "/shards/2"});
 
   // A stand-in sbatch on PATH records each call's arguments and answers as
@@ -249,10 +255,16 @@ std::string ErrorLine(const std::string& err) {
 
 TEST_CASE("kneesim sweep --slurm-array writes the three scripts, runs no case, and replays the sweep",
           "[slurm]") {
+  // Relative --loads and --out, given in the scratch folder: the scripts name them
+  // absolutely (a task starts in whatever folder Slurm gives it).
   const test::ScratchDir scratch;
-  const fs::path out = scratch / "sw";
-  const Process p = RunProcess(
-      With(kSmallGrid, {"--slurm-array", "2", "--slurm-option=--comment=a b", "--out", out.string()}), {}, scratch);
+  fs::create_directories(scratch / "in");
+  fs::copy_file(fs::path(KNEESIM_SOURCE_DIR) / "loads" / "sit_down.csv", scratch / "in" / "sit_down.csv");
+  const fs::path out = fs::canonical(scratch / "in").parent_path() / "sw";
+  std::vector<std::string> arguments = With(kSmallGrid, {"--slurm-array", "2", "--slurm-option=--comment=a b",
+                                                         "--loads", "in/sit_down.csv", "--out", "sw"});
+  arguments.erase(arguments.begin() + 2, arguments.begin() + 4);  // no --activity with --loads
+  const Process p = RunProcess(arguments, {}, scratch, fs::canonical(scratch / "in").parent_path());
   INFO(p.out << p.err);
   REQUIRE(p.exit_code == 0);
   for (const char* name : {"sweep.sbatch", "merge.sbatch", "submit.sh"}) CHECK(fs::is_regular_file(out / "slurm" / name));
@@ -261,7 +273,8 @@ TEST_CASE("kneesim sweep --slurm-array writes the three scripts, runs no case, a
   const std::string sweep = test::ReadFileBytes(out / "slurm" / "sweep.sbatch");
   CHECK(sweep.find("\n#SBATCH --array=0-1\n") != std::string::npos);
   CHECK(sweep.find("kneesim=" + QuoteForBash(fs::canonical(KNEESIM_CLI_PATH).string()) + "\n") != std::string::npos);
-  CHECK(sweep.find("sweep_dir=" + QuoteForBash(fs::absolute(out).lexically_normal().string()) + "\n") !=
+  CHECK(sweep.find("sweep_dir=" + QuoteForBash(out.string()) + "\n") != std::string::npos);
+  CHECK(sweep.find(QuoteForBash("--loads") + " " + QuoteForBash(fs::canonical(scratch / "in" / "sit_down.csv").string())) !=
         std::string::npos);
   CHECK(sweep.find(QuoteForBash("--grid") + " " + QuoteForBash("patellar_tendon.stiffness_N_per_mm=300,1000")) !=
         std::string::npos);
