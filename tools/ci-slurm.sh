@@ -58,8 +58,22 @@ stop_daemons() {
   done
   return 0
 }
+# Cancels the jobs still queued or running on this private cluster (stopping slurmd
+# alone would leave their processes running) and waits up to 30 s for them to end.
+cancel_jobs() {
+  [ -s "$work/slurmctld.pid" ] || return 0
+  [ -n "$(timeout 10 squeue -h -o %i 2>/dev/null)" ] || return 0
+  echo "ci-slurm: cancelling the jobs left" >&2
+  timeout 10 scancel --user="$(id -un)" || true
+  for _ in $(seq 30); do
+    [ -n "$(timeout 10 squeue -h -o %i 2>/dev/null)" ] || break
+    sleep 1
+  done
+  return 0
+}
 cleanup() {
   local status=$?
+  cancel_jobs
   stop_daemons
   if [ "${SLURM_CI_KEEP:-0}" = 1 ] || [ "$status" != 0 ]; then
     echo "ci-slurm: kept $work" >&2
