@@ -28,6 +28,7 @@ add_executable(kneesim_tests
   loads/activity_reconstruction_test.cc
   apps/loads_commands_test.cc
   apps/bad_input_catalogue_test.cc
+  apps/slurm_script_test.cc
   config/configuration_test.cc
   workflow/knee_validation_test.cc
   workflow/simulation_run_test.cc
@@ -38,7 +39,7 @@ add_executable(kneesim_tests
   output/results_csv_reader_test.cc
   output/opensim_export_test.cc
 )
-target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_warnings Catch2::Catch2)
+target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_cli_slurm kneesim_warnings Catch2::Catch2)
 target_compile_definitions(kneesim_tests PRIVATE
   KNEESIM_SHARED_DIR="${KNEESIM_SHARED_DIR}"
   KNEESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
