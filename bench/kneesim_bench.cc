@@ -8,9 +8,11 @@
 //   ./build/kneesim_bench --contact  contact evaluations only
 //   ./build/kneesim_bench --sweep    the published 3 x 7 sweep (tendon stiffness x patella
 //                                    height, knee bend) with 1 and 2 workers
+//   ./build/kneesim_bench --mesh-convergence   the downward knee bend at 2, 1.4, 1, 0.7 mm
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +21,9 @@
 
 #include "kneesim/implant/implant_description_io.h"
 #include "kneesim/implant/opensim_implant_import.h"
+#include "kneesim/implant/parametric_implant.h"
+#include "kneesim/common/units.h"
+#include "kneesim/output/run_summary.h"
 #include "kneesim/loads/load_series_reader.h"
 #include "kneesim/math/rotation.h"
 #include "kneesim/model/knee_model.h"
@@ -207,6 +212,43 @@ void BenchCycle(const std::string& name, const ImplantDescription& implant, cons
   std::filesystem::remove(path);
 }
 
+// Mesh convergence: the downward knee bend (0 to 98 deg) on the built-in implant's
+// geometry meshed at articular resolutions of 2, 1.4, 1 and 0.7 mm (the shipped meshes
+// are 1 mm), with the quantities the validation compares.
+void BenchMeshConvergence(const LoadSeries& full_cycle) {
+  LoadSeries loads = full_cycle;
+  loads.samples.resize(301);  // sample 300 is the deepest
+  std::printf("mesh convergence, knee bend 0-98 deg (downward), built-in implant geometry:\n");
+  std::printf("%8s %8s %8s %8s %12s %10s %10s %10s %10s %10s %10s\n", "res_mm", "TF_nodes", "PF_nodes", "time_s",
+              "peak_PF_N", "med90_N", "lat90_N", "Mx90_Nm", "My90_Nm", "Mz90_Nm", "ap90_mm");
+  for (double resolution : {2.0, 1.4, 1.0, 0.7}) {
+    ParametricImplantParameters p = ParametersForSize(4);
+    p.resolution_mm = resolution;
+    const KneeModel model(GenerateParametricImplant(p), KneeParameters{});
+    const QuasiStaticCycleSolver solver(model);
+    KneeState state = solver.MakeInitialState();
+    std::vector<SampleResult> results;
+    const auto start = Clock::now();
+    try {
+      solver.SolveCycle(loads, &state, [&](const SampleResult& r) { results.push_back(r); });
+    } catch (const std::exception& e) {
+      std::printf("%8.2f stopped: %s\n", resolution, e.what());
+      continue;
+    }
+    const double t = Seconds(start);
+    const RunSummary s = CalcRunSummary(results);
+    const SampleResult* at90 = &results.front();
+    for (const SampleResult& r : results)
+      if (std::abs(r.flexion - 90 * units::kDegree) < std::abs(at90->flexion - 90 * units::kDegree)) at90 = &r;
+    const Vector3& m = at90->forces.m_contact_on_femur_O;
+    std::printf("%8.2f %8d %8d %8.1f %12.1f %10.1f %10.1f %10.3f %10.3f %10.3f %10.3f\n", resolution,
+                model.tibiofemoral_contact().node_count(), model.patellofemoral_contact().node_count(), t,
+                s.pf_force_N.value, at90->forces.tibial_regions[0].normal_force,
+                at90->forces.tibial_regions[1].normal_force, m.x(), m.y(), m.z(),
+                at90->kinematics.femoral_ap / units::kMillimetre);
+  }
+}
+
 void BenchSweep(const ImplantDescription& implant, const LoadSeries& loads) {
   const std::vector<SweepCase> cases =
       MakeGridCases({ParseSweepAxis("patellar_tendon.stiffness_N_per_mm=300,500,1000", "bench"),
@@ -241,6 +283,7 @@ int main(int argc, char** argv) {
   using namespace kneesim;
   const bool contact_only = argc > 1 && std::strcmp(argv[1], "--contact") == 0;
   const bool sweep = argc > 1 && std::strcmp(argv[1], "--sweep") == 0;
+  const bool mesh = argc > 1 && std::strcmp(argv[1], "--mesh-convergence") == 0;
   const std::filesystem::path root(KNEESIM_SOURCE_DIR);
   const std::filesystem::path gc6 = std::filesystem::path(KNEESIM_SHARED_DIR) / "implants" / "gc6-dm";
   try {
@@ -248,6 +291,10 @@ int main(int argc, char** argv) {
     const ImplantDescription uc = ReadImplantDescription(root / "meshes" / "kneesim-uc-size4" / "implant.toml");
     if (sweep) {
       BenchSweep(uc, loads);
+      return 0;
+    }
+    if (mesh) {
+      BenchMeshConvergence(loads);
       return 0;
     }
     BenchAnalyticPairs();
