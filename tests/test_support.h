@@ -2,8 +2,11 @@
 // Helpers shared by the tests: where the shared implant folder is, and how to skip
 // a test that needs it when it is absent.
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -24,6 +27,26 @@ inline std::string ReadFileBytes(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A folder for this test process's files, `prefix` + the process id under the
+/// temporary directory (ctest may run test cases in parallel), created on first use
+/// and removed when the process exits. One per prefix.
+inline std::filesystem::path ProcessTempDir(const std::string& prefix) {
+  struct RemoveAtExit {
+    std::filesystem::path path;
+    ~RemoveAtExit() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static std::map<std::string, RemoveAtExit> folders;
+  auto it = folders.find(prefix);
+  if (it == folders.end())
+    it = folders.emplace(prefix, RemoveAtExit{std::filesystem::temp_directory_path() /
+                                              (prefix + std::to_string(::getpid()))}).first;
+  std::filesystem::create_directories(it->second.path);
+  return it->second.path;
 }
 
 }  // namespace kneesim::test

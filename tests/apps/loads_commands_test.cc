@@ -16,6 +16,7 @@
 #include "kneesim/loads/activity_reconstruction.h"
 #include "kneesim/loads/load_series_reader.h"
 #include "kneesim/loads/load_series_writer.h"
+#include "../test_support.h"
 
 namespace kneesim {
 namespace {
@@ -34,23 +35,7 @@ std::string ReadText(const fs::path& p) {
   return s.str();
 }
 
-fs::path TempDir() {
-  // One folder per process (ctest may run test cases in parallel), removed at exit.
-  struct RemoveAtExit {
-    fs::path path;
-    ~RemoveAtExit() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const RemoveAtExit cleanup{fs::temp_directory_path() /
-                                    ("kneesim_loads_cli_test_" + std::to_string(::getpid()))};
-  // Its path: ctest may run these test cases in parallel.
-  const fs::path dir =
-      fs::temp_directory_path() / ("kneesim_loads_cli_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir() { return test::ProcessTempDir("kneesim_loads_cli_test_"); }
 
 Run RunCli(const std::string& args) {
   const fs::path out = TempDir() / "stdout.txt", err = TempDir() / "stderr.txt";

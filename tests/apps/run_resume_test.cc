@@ -26,12 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path& Dir() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("kneesim-resume-test-" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = test::ProcessTempDir("kneesim-resume-test-");
   return dir;
 }
 

@@ -29,6 +29,8 @@
 #include "kneesim/output/results_table.h"
 #include "kneesim/workflow/simulation_run.h"
 
+#include "../test_support.h"
+
 namespace kneesim {
 namespace {
 
@@ -48,19 +50,7 @@ constexpr double kFileLengthTolerance_m = 1e-9;
 // Forces and moments copied through two 10-digit files: relative 1e-9.
 constexpr double kFileRelativeTolerance = 1e-9;
 
-fs::path TempDir() {
-  struct RemoveAtExit {
-    fs::path path;
-    ~RemoveAtExit() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const RemoveAtExit cleanup{fs::temp_directory_path() /
-                                    ("kneesim_opensim_export_test_" + std::to_string(::getpid()))};
-  fs::create_directories(cleanup.path);
-  return cleanup.path;
-}
+fs::path TempDir() { return test::ProcessTempDir("kneesim_opensim_export_test_"); }
 
 template <typename F>
 std::string InputErrorOf(F f) {

@@ -13,24 +13,14 @@
 #include "kneesim/output/results_csv_reader.h"
 #include "kneesim/output/results_table.h"
 
+#include "../test_support.h"
+
 namespace kneesim {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir() {
-  struct RemoveAtExit {
-    fs::path path;
-    ~RemoveAtExit() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const RemoveAtExit cleanup{fs::temp_directory_path() /
-                                    ("kneesim_results_reader_test_" + std::to_string(::getpid()))};
-  fs::create_directories(cleanup.path);
-  return cleanup.path;
-}
+fs::path TempDir() { return test::ProcessTempDir("kneesim_results_reader_test_"); }
 
 fs::path WriteText(const std::string& name, const std::string& text) {
   const fs::path path = TempDir() / name;
