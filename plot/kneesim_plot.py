@@ -344,6 +344,82 @@ def figure_patellofemoral_kinematics(run):
     return fig
 
 
+def read_vtk_surface(path):
+    """Points (mm, G), triangles and pressure_MPa of one part's .vtp file (python3-vtk9)."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    reader = vtkXMLPolyDataReader()
+    reader.SetFileName(path)
+    reader.Update()
+    poly = reader.GetOutput()
+    points = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
+    cells = vtk_to_numpy(poly.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    pressure = vtk_to_numpy(poly.GetPointData().GetArray("pressure_MPa")).astype(float)
+    return points, cells, pressure
+
+
+def deepest_vtk_frame(run):
+    """(sample, {part: file}) of the written frame nearest the deepest sample, or None."""
+    pvd = os.path.join(run.folder, "vtk", "knee.pvd")
+    if not os.path.exists(pvd):
+        return None
+    import xml.etree.ElementTree as ET
+    frames = {}
+    for d in ET.parse(pvd).getroot().iter("DataSet"):
+        name = d.get("file")
+        sample = int(name.rsplit("_", 1)[1].split(".")[0])
+        frames.setdefault(sample, {})[name.split("_")[0]] = os.path.join(run.folder, "vtk", name)
+    if not frames:
+        return None
+    deepest = int(run.columns["sample"][run.deepest_index])
+    sample = min(frames, key=lambda k: abs(k - deepest))
+    return sample, frames[sample]
+
+
+def figure_pressure_maps(run):
+    """Insert and patellar-button pressure at the frame nearest the deepest flexion, on the
+    run's one pressure range (vtk/pressure_range.json)."""
+    sample, files = deepest_vtk_frame(run)
+    with open(os.path.join(run.folder, "vtk", "pressure_range.json")) as f:
+        p_max = json.load(f)["pressure_MPa"][1]
+    at = np.nonzero(run.columns["sample"] == float(sample))[0]
+    flexion = float(run.columns["flexion_deg"][at[0]]) if len(at) else float("nan")
+    caption = caption_text(run, f"Contact pressure at sample {sample} ({flexion:.1f} deg flexion), from the "
+                                f"ParaView files in vtk/; colour range 0-{p_max:.1f} MPa for the whole run. "
+                                "Insert seen from above (x lateral, y anterior); button seen along its "
+                                "least principal axis.")
+    fig, axes = new_figure(1, 2, 9.0, 4.6, title_of(run, "Contact pressure"), caption, sharex=False)
+    axes = axes.ravel()
+    mappable = None
+    for ax, part, title in [(axes[0], "insert", "tibial insert"), (axes[1], "patella", "patellar button")]:
+        points, cells, pressure = read_vtk_surface(files[part])
+        if part == "insert":
+            u, v = points[:, 0], points[:, 1]
+            ax.set_xlabel("x, lateral (mm)")
+            ax.set_ylabel("y, anterior (mm)")
+        else:  # the button's plane: its two largest principal directions
+            centred = points - points.mean(axis=0)
+            _, _, vt = np.linalg.svd(centred, full_matrices=False)
+            u, v = centred @ vt[0], centred @ vt[1]
+            ax.set_xlabel("first principal direction (mm)")
+            ax.set_ylabel("second principal direction (mm)")
+        mappable = ax.tripcolor(u, v, cells, pressure, shading="gouraud", cmap="viridis", vmin=0.0, vmax=p_max)
+        ax.set_aspect("equal")
+        ax.set_title(title, fontsize=9)
+    finish_layout(fig, caption)
+    fig.colorbar(mappable, ax=list(axes), label="contact pressure (MPa)", shrink=0.85)
+    return fig
+
+
+def has_vtk_frames(run):
+    try:
+        import vtkmodules.vtkIOXML  # noqa: F401  (python3-vtk9; optional)
+    except ImportError:
+        return False
+    return deepest_vtk_frame(run) is not None and os.path.exists(
+        os.path.join(run.folder, "vtk", "pressure_range.json"))
+
+
 RUN_FIGURES = [
     ("tibial_moments", figure_tibial_moments, "Tibial moments against flexion"),
     ("contact_forces", figure_contact_forces, "Medial, lateral and patello-femoral contact forces"),
@@ -748,7 +824,10 @@ def plot_folder(folder):
         raise BadInput(f"{folder}: no such results folder")
     has_run = any(os.path.exists(os.path.join(folder, f)) for f in ("results.csv", "summary.json"))
     if has_run:
-        subject, figures, report = Run(folder), RUN_FIGURES, run_report
+        subject, figures, report = Run(folder), list(RUN_FIGURES), run_report
+        # With `kneesim run --vtk` files (and Debian's python3-vtk9): the pressure maps.
+        if has_vtk_frames(subject):
+            figures.append(("pressure_maps", figure_pressure_maps, "Contact pressure at the deepest flexion"))
     elif os.path.exists(os.path.join(folder, "summary.csv")):
         subject, figures, report = Sweep(folder), SWEEP_FIGURES, sweep_report
     else:

@@ -13,7 +13,8 @@ Runs a short knee bend (the first 81 samples of loads/knee_bend.csv) with a fram
     insert's and the patella's (the transfer to a master surface keeps it), and each
     pair's |F| <= (1 + mu) * sum(p a) (the normal part is at most sum(p a), friction at
     most mu times it);
-  - the tendon and ligament lines carry the tensions of results.csv.
+  - the tendon and ligament lines carry the tensions of results.csv;
+  - `kneesim plot` draws the pressure maps from them and the report shows them.
 usage: vtk_output_test.py KNEESIM_CLI LOADS_CSV WORK_DIR
 """
 import csv
@@ -147,6 +148,16 @@ def main():
             got = float(tension[code == c].sum())
             check(abs(got - expected) <= FLOAT32_SUM_TOLERANCE * max(expected, 1.0),
                   f"sample {sample}: {column} {expected} N vs lines {got} N")
+
+    # `kneesim plot` draws the pressure maps from these files (with python3-vtk9).
+    subprocess.run([cli, "plot", out], check=True, stdout=subprocess.DEVNULL)
+    maps = os.path.join(out, "figures", "pressure_maps.png")
+    check(os.path.exists(maps), f"{maps}: not written")
+    if os.path.exists(maps):
+        with open(maps, "rb") as f:
+            check(f.read(8) == b"\x89PNG\r\n\x1a\n", f"{maps}: not a PNG")
+    with open(os.path.join(out, "report.md")) as f:
+        check("figures/pressure_maps.png" in f.read(), "report.md does not show the pressure maps")
 
     if failures:
         print(f"{len(failures)} failures")
