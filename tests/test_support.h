@@ -12,6 +12,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "kneesim/common/error.h"
+
 namespace kneesim::test {
 
 /// ../shared/implants/gc6-dm, the Grand Challenge 6 meshes (not part of the repo).
@@ -20,6 +22,17 @@ inline std::filesystem::path Gc6Dir() {
 }
 
 inline bool HaveGc6() { return std::filesystem::is_directory(Gc6Dir()); }
+
+/// The message of the InputError that `f` throws ("" if none).
+template <typename F>
+std::string InputErrorOf(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 /// A file's bytes ("" if it cannot be read).
 inline std::string ReadFileBytes(const std::filesystem::path& path) {

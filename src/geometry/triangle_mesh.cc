@@ -19,6 +19,15 @@ double TriangleMesh::CalcArea() const {
   return area;
 }
 
+std::vector<double> TriangleMesh::CalcVertexAreas() const {
+  std::vector<double> area(vertices.size(), 0.0);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const double third = CalcTriangleArea(std::int32_t(t)) / 3.0;
+    for (int k = 0; k < 3; ++k) area[triangles[t][k]] += third;
+  }
+  return area;
+}
+
 double TriangleMesh::CalcVolume() const {
   // V = (1/6) sum_t v0 . (v1 x v2), exact for a closed, consistently oriented mesh.
   double six_volume = 0.0;

@@ -27,15 +27,11 @@ MeshContactPair::MeshContactPair(std::shared_ptr<const MeshProximity> master_A,
                                  FrictionLaw friction_law, std::vector<int> node_region)
     : master_(std::move(master_A)),
       p_BN_(nodes_B.vertices),
-      node_area_(nodes_B.vertex_count(), 0.0),
+      node_area_(nodes_B.CalcVertexAreas()),
       node_region_(std::move(node_region)),
       normal_law_(normal_law),
       friction_law_(friction_law) {
   KNEESIM_DEMAND(master_ != nullptr);
-  for (std::size_t t = 0; t < nodes_B.triangle_count(); ++t) {
-    const double third = nodes_B.CalcTriangleArea(std::int32_t(t)) / 3.0;
-    for (int k = 0; k < 3; ++k) node_area_[nodes_B.triangles[t][k]] += third;
-  }
   if (node_region_.empty()) node_region_.assign(p_BN_.size(), 0);
   KNEESIM_DEMAND(node_region_.size() == p_BN_.size());
   region_count_ = 1 + *std::max_element(node_region_.begin(), node_region_.end());

@@ -19,15 +19,6 @@ constexpr double kMm2 = kMm * kMm;
 constexpr double kMPa = 1.0 / units::kMegapascal;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::vector<double> CalcLumpedAreas(const TriangleMesh& mesh) {
-  std::vector<double> area(mesh.vertex_count(), 0.0);
-  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-    const double third = mesh.CalcTriangleArea(std::int32_t(t)) / 3.0;
-    for (int k = 0; k < 3; ++k) area[mesh.triangles[t][k]] += third;
-  }
-  return area;
-}
-
 // Barycentric weights of q (a point of triangle abc) for a, b, c.
 Vector3 CalcBarycentric(const Vector3& q, const Vector3& a, const Vector3& b, const Vector3& c) {
   const Vector3 v0 = b - a, v1 = c - a, v2 = q - a;
@@ -107,7 +98,7 @@ const char* KneeVtkWriter::PartName(int part) {
 
 KneeVtkWriter::KneeVtkWriter(const KneeModel& model, std::filesystem::path folder, int every_samples)
     : model_(model), folder_(std::move(folder)), every_samples_(every_samples),
-      patella_area_(CalcLumpedAreas(model.patellofemoral_contact().master().mesh())) {
+      patella_area_(model.patellofemoral_contact().master().mesh().CalcVertexAreas()) {
   if (every_samples < 1) throw InputError("--vtk-every", std::to_string(every_samples), "must be >= 1");
   std::error_code error;
   std::filesystem::create_directories(folder_, error);

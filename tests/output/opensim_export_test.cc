@@ -52,15 +52,7 @@ constexpr double kFileRelativeTolerance = 1e-9;
 
 fs::path TempDir() { return test::ProcessTempDir("kneesim_opensim_export_test_"); }
 
-template <typename F>
-std::string InputErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::InputErrorOf;
 
 // OpenSim-JAM's knee_r / pf_r SpatialTransform (lenhart2015.osim), written here in
 // OpenSim axes straight from the model file: rotation1 about z with coefficient -1,

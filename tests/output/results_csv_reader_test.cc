@@ -28,16 +28,7 @@ fs::path WriteText(const std::string& name, const std::string& text) {
   return path;
 }
 
-// The message of the InputError that `f` throws ("" if none).
-template <typename F>
-std::string InputErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::InputErrorOf;
 
 // results.csv carries 10 significant digits; a value read back differs from the one
 // written by at most half a unit in the 10th digit.

@@ -41,6 +41,9 @@ struct TriangleMesh {
   double CalcTriangleArea(std::int32_t triangle) const;
   /// Total area, m^2.
   double CalcArea() const;
+  /// Lumped area of each vertex, a third of the area of each adjacent triangle, m^2
+  /// (they sum to CalcArea()).
+  std::vector<double> CalcVertexAreas() const;
   /// Enclosed volume, m^3, by the divergence theorem; meaningful for closed meshes.
   double CalcVolume() const;
   /// Axis-aligned bounds: {min corner, max corner}, m.
