@@ -37,6 +37,7 @@ add_library(kneesim
   mechanics/friction_law.cc
   mechanics/pair_wrench.cc
   mechanics/tension_spring.cc
+  mechanics/cable_wrap.cc
   mechanics/mesh_contact.cc
   mechanics/rigid_body.cc
   # model: the knee assembly, the residual-force split

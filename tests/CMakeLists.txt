@@ -18,6 +18,7 @@ add_executable(kneesim_tests
   numerics/implicit_integrator_test.cc
   mechanics/mesh_contact_test.cc
   mechanics/rigid_body_test.cc
+  mechanics/cable_wrap_test.cc
   model/knee_equilibrium_test.cc
   geometry/mesh_io_test.cc
   geometry/mesh_validation_test.cc

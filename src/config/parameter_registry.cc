@@ -63,6 +63,21 @@ const std::vector<Entry>& Entries() {
                      "Least tension the tendon carries (a patella with no tendon force is indeterminate); the excess over the split goes into F^r_z and is reported."));
     v.push_back(Integer("quadriceps.lines", [](KneeParameters& p) { return &p.quadriceps.lines; }, 1, 16,
                         "Lines of action of the quadriceps tendon, equal shares of its force."));
+    {
+      Entry e;
+      e.info = {"quadriceps.wrap", ParameterType::kText,
+                "trochlea: the quadriceps lines wrap over a cylinder about the flexion axis resting on the trochlea under each line; none: straight lines to their origins (they pass through the femur from about 70 deg of flexion)."};
+      e.set_text = [](KneeParameters& p, const std::string& value, const std::string& source) {
+        if (value != "trochlea" && value != "none")
+          throw InputError(source, "quadriceps.wrap", "unknown wrap '" + value + "' (expected trochlea or none)");
+        p.quadriceps.wrap_over_trochlea = value == "trochlea";
+      };
+      e.get_text = [](const KneeParameters& p) { return std::string(p.quadriceps.wrap_over_trochlea ? "trochlea" : "none"); };
+      v.push_back(e);
+    }
+    v.push_back(Real("quadriceps.wrap_clearance_mm", [](KneeParameters& p) { return &p.quadriceps.wrap_clearance; },
+                     kMillimetre, 0, false, 20,
+                     "Added to the radius of the quadriceps wrap (e.g. the tendon's half-thickness); 0 rests the line of action on the trochlea."));
     v.push_back(Real("collaterals.mcl_stiffness_N_per_mm",
                      [](KneeParameters& p) { return &p.collaterals.mcl_stiffness; }, kNewtonPerMillimetre, 0, true, inf,
                      "Medial collateral ligament stiffness (Wilson et al.: 58-65 N/mm)."));

@@ -134,17 +134,30 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
 
   // Quadriceps: equal shares of T_q pulling the patella (B) toward femur-fixed
   // origins (A); the reaction acts on the femur.
+  // With the wrap, each line pulls toward its tangent point on the trochlea, and the
+  // femur takes the reaction on that line (origin pull plus wrap pressure).
   const auto& quads = model_.quadriceps_lines();
   const double share = q.quadriceps_tension / double(quads.size());
-  for (const TissueLine& line : quads) {
+  Vector3 f_wrap_on_femur = Vector3::Zero();
+  for (std::size_t k = 0; k < quads.size(); ++k) {
+    const TissueLine& line = quads[k];
     pair.SetZero();
     const Vector3 x_A = X_GF * line.p_A, x_B = X_GP * line.p_B;
-    const Vector3 df_dT = ApplyPullingForce(share, o_F, x_A, o_P, x_B, &pair) / double(quads.size());
+    Vector3 df_dT, x_reaction = x_A;
+    if (const WrapCylinder* wrap_F = model_.quadriceps_wrap(int(k))) {
+      WrappedPath path;
+      df_dT = ApplyWrappedPullingForce(share, wrap_F->Transformed(X_GF), o_F, x_A, o_P, x_B, &pair, &path);
+      x_reaction = path.tangent_B;
+      if (path.wrapped) f_wrap_on_femur += share * ((x_B - path.tangent_B).normalized() - (path.tangent_A - x_A).normalized());
+    } else {
+      df_dT = ApplyPullingForce(share, o_F, x_A, o_P, x_B, &pair);
+    }
+    df_dT /= double(quads.size());
     Scatter(kFemur, kPatella, pair, with_stiffness, &wrench_, &stiffness_);
     if (with_stiffness) {
       dW_dTq_.segment<3>(6 * kPatella) += (x_B - o_P).cross(df_dT);
       dW_dTq_.segment<3>(6 * kPatella + 3) += df_dT;
-      dW_dTq_.segment<3>(6 * kFemur) -= (x_A - o_F).cross(df_dT);
+      dW_dTq_.segment<3>(6 * kFemur) -= (x_reaction - o_F).cross(df_dT);
       dW_dTq_.segment<3>(6 * kFemur + 3) -= df_dT;
     }
   }
@@ -179,6 +192,7 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
     forces->mcl_length = length[0];
     forces->lcl_length = length[1];
     forces->quadriceps_tension = q.quadriceps_tension;
+    forces->f_quadriceps_wrap_on_femur = f_wrap_on_femur;
   }
 }
 

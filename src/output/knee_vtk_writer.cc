@@ -142,9 +142,22 @@ std::vector<VtkPolyData> KneeVtkWriter::BuildFrame(const SampleResult& result, c
     const Vector3 a = X_GI * pt[k].p_A, b = X_GP * pt[k].p_B;
     add_line(a, b, model_.patellar_tendon_springs()[k].CalcTension((b - a).norm()), 0);
   }
+  // A wrapped quadriceps line: its free segment on the patella is code 1, the arc and
+  // the segment to the origin code 4, so that each code's tensions still sum once.
   const auto& quadriceps = model_.quadriceps_lines();
-  for (const TissueLine& line : quadriceps)
-    add_line(X_GF * line.p_A, X_GP * line.p_B, result.forces.quadriceps_tension / double(quadriceps.size()), 1);
+  const double quadriceps_share = result.forces.quadriceps_tension / double(quadriceps.size());
+  for (std::size_t k = 0; k < quadriceps.size(); ++k) {
+    const TissueLine& line = quadriceps[k];
+    const WrappedPath path = model_.CalcQuadricepsPath(int(k), X_GF, X_GP);
+    if (!path.wrapped) {
+      add_line(X_GF * line.p_A, X_GP * line.p_B, quadriceps_share, 1);
+      continue;
+    }
+    const std::vector<Vector3> points = path.CalcPolyline(model_.quadriceps_wrap(int(k))->Transformed(X_GF),
+                                                          X_GF * line.p_A, X_GP * line.p_B, 8);
+    for (std::size_t i = 0; i + 1 < points.size(); ++i)
+      add_line(points[i], points[i + 1], quadriceps_share, i == 0 ? 1 : 4);
+  }
   add_line(X_GF * model_.mcl().p_A, X_GI * model_.mcl().p_B, result.forces.mcl_tension, 2);
   add_line(X_GF * model_.lcl().p_A, X_GI * model_.lcl().p_B, result.forces.lcl_tension, 3);
   tissues.cell_data = {tension, tissue};

@@ -183,8 +183,9 @@ void QuasiStaticCycleSolver::SeatBodies(const LoadSplit& split, KneeState* state
   const RigidTransform X_GP0 = state->q.X_GP;
   Vector3 pull = Vector3::Zero();
   const double T = split.tendon_tension_target;
-  for (const TissueLine& line : model_.quadriceps_lines())
-    pull += T / model_.quadriceps_lines().size() * (X_GF * line.p_A - X_GP0 * line.p_B).normalized();
+  const auto& quads = model_.quadriceps_lines();
+  for (std::size_t k = 0; k < quads.size(); ++k)
+    pull += T / quads.size() * (model_.CalcQuadricepsPath(int(k), X_GF, X_GP0).tangent_B - X_GP0 * quads[k].p_B).normalized();
   for (const TissueLine& line : model_.patellar_tendon_lines())
     pull += T / model_.patellar_tendon_lines().size() *
             ((state->q.p_GI + line.p_A) - X_GP0 * line.p_B).normalized();

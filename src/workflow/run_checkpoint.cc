@@ -24,11 +24,11 @@ static_assert(sizeof(KneeConfiguration) == 192, "KneeConfiguration changed: upda
 static_assert(sizeof(MeshContactState) == 448, "MeshContactState changed: update Visit()");
 static_assert(sizeof(KneeState) == 1280, "KneeState changed: update Visit()");
 static_assert(sizeof(ContactRegionSummary) == 88, "ContactRegionSummary changed: update Visit()");
-static_assert(sizeof(KneeForces) == 280, "KneeForces changed: update Visit()");
+static_assert(sizeof(KneeForces) == 304, "KneeForces changed: update Visit()");
 static_assert(sizeof(LoadSplit) == 120, "LoadSplit changed: update Visit()");
 static_assert(sizeof(SampleKinematics) == 240, "SampleKinematics changed: update Visit()");
 static_assert(sizeof(SolverDiagnostics) == 48, "SolverDiagnostics changed: update Visit()");
-static_assert(sizeof(SampleResult) == 960, "SampleResult changed: update Visit()");
+static_assert(sizeof(SampleResult) == 992, "SampleResult changed: update Visit()");
 #endif
 
 class ArchiveWriter {
@@ -151,6 +151,7 @@ void Visit(A& a, KneeForces& f) {
   Visit(a, f.patellofemoral), Visit(a, f.patellar_tendon_tension), Visit(a, f.f_patellar_tendon_on_insert);
   Visit(a, f.mcl_tension), Visit(a, f.lcl_tension), Visit(a, f.f_mcl_on_insert), Visit(a, f.f_lcl_on_insert);
   Visit(a, f.mcl_length), Visit(a, f.lcl_length), Visit(a, f.quadriceps_tension);
+  Visit(a, f.f_quadriceps_wrap_on_femur);
 }
 template <class A>
 void Visit(A& a, LoadSplit& s) {
@@ -183,7 +184,7 @@ void Visit(A& a, RunCheckpoint& c) {
 // Header: magic, format version, then the sizes of the number types (a checkpoint
 // from another kind of machine is refused rather than misread).
 constexpr char kMagic[8] = {'K', 'N', 'S', 'M', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;  // 2: the quadriceps wrap force
 constexpr std::uint8_t kTypeSizes[4] = {sizeof(double), sizeof(int), sizeof(std::size_t), sizeof(void*)};
 
 }  // namespace detail

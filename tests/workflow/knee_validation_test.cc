@@ -18,11 +18,15 @@
 #include <catch2/catch.hpp>
 
 #include "kneesim/common/units.h"
+#include "kneesim/geometry/mesh_proximity.h"
 #include "kneesim/implant/implant_description_io.h"
+#include "kneesim/implant/opensim_implant_import.h"
 #include "kneesim/loads/load_series_reader.h"
+#include "kneesim/math/rotation.h"
 #include "kneesim/model/knee_model.h"
 #include "kneesim/output/run_summary.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
+#include "../test_support.h"
 
 namespace kneesim {
 namespace {
@@ -39,17 +43,45 @@ struct Published {
 const Published kPublished[] = {{"knee_bend", 2563, 91.4, "up"}, {"sit_down", 2600, 84.2, ""},
                                 {"stand_up", 2872, 86.1, ""}};
 
-std::vector<SampleResult> RunCycle(const std::string& activity) {
+// Deepest point of any quadriceps line's free segment (from the patella to where it
+// meets the wrap, or to its origin) behind the femoral articular surface, m; 0 if
+// none. Straight lines to the origins passed through the femur from about 70 deg.
+double CalcDeepestQuadricepsPenetration(const KneeModel& model, const SampleResult& r) {
+  const MeshProximity& femur_F = model.tibiofemoral_contact().master();
+  const RigidTransform X_GF =
+      MakeRigidTransform(KneeModel::CalcFemurRotation(r.q.flexion, r.q.phi, r.q.psi), model.p_GC());
+  double deepest = 0.0;
+  for (std::size_t k = 0; k < model.quadriceps_lines().size(); ++k) {
+    const TissueLine& line = model.quadriceps_lines()[k];
+    const WrappedPath path = model.CalcQuadricepsPath(int(k), X_GF, r.q.X_GP);
+    const Vector3 x_B = r.q.X_GP * line.p_B;
+    for (int i = 0; i <= 40; ++i) {
+      const Vector3 p_F = X_GF.inverse() * (x_B + (i / 40.0) * (path.tangent_B - x_B));
+      const ClosestPoint c = femur_F.FindClosestPoint(p_F, -1);
+      if (c.feature == TriangleFeature::kFace) deepest = std::max(deepest, -c.signed_distance);
+    }
+  }
+  return deepest;
+}
+
+struct CycleRun {
+  std::vector<SampleResult> results;
+  double deepest_quadriceps_penetration = 0.0;  // m, over the cycle
+};
+
+CycleRun RunCycle(const ImplantDescription& implant, const std::string& activity) {
   const std::filesystem::path root(KNEESIM_SOURCE_DIR);
-  static const ImplantDescription implant =
-      ReadImplantDescription(root / "meshes" / "kneesim-uc-size4" / "implant.toml");
   const LoadSeries loads = ReadLoadSeries(root / "loads" / (activity + ".csv"), LoadReadOptions{});
   const KneeModel model(implant, KneeParameters{});
   const QuasiStaticCycleSolver solver(model);
   KneeState state = solver.MakeInitialState();
-  std::vector<SampleResult> results;
-  solver.SolveCycle(loads, &state, [&](const SampleResult& r) { results.push_back(r); });
-  return results;
+  CycleRun run;
+  solver.SolveCycle(loads, &state, [&](const SampleResult& r) {
+    run.results.push_back(r);
+    run.deepest_quadriceps_penetration =
+        std::max(run.deepest_quadriceps_penetration, CalcDeepestQuadricepsPenetration(model, r));
+  });
+  return run;
 }
 
 // Medial + lateral tibial force at the downward sample nearest `flexion_deg`.
@@ -72,15 +104,19 @@ void ReportBand(const char* what, double value, double low, double high) {
   CHECK_NOFAIL(inside);
 }
 
-}  // namespace
-
-TEST_CASE("Validation: knee bend, sit down and stand up on the built-in implant against the published values",
-          "[validation][workflow]") {
-  std::printf("\nkneesim validation, implant kneesim-uc-size4, default parameters (BW = 981 N)\n");
-  std::printf("| activity | quantity | kneesim | published model | in vivo |\n|---|---|---|---|---|\n");
-  for (const Published& ref : kPublished) {
-    const std::vector<SampleResult> results = RunCycle(ref.activity);
+// Runs one activity on `implant`, prints its rows of the table, and checks the hard
+// claims; bands are reported.
+void ValidateActivity(const ImplantDescription& implant, const Published& ref) {
+  {
+    const CycleRun run = RunCycle(implant, ref.activity);
+    const std::vector<SampleResult>& results = run.results;
     REQUIRE(results.size() == 601);  // every sample converged
+    // The quadriceps' line of action stays outside the femur, to within 0.5 mm (half
+    // the 1 mm mesh: the wrap's radius comes from the mesh's vertices). Straight lines
+    // to the origins passed 12 mm behind the trochlea at deep flexion.
+    std::printf("| %s | quadriceps line behind the femoral surface | %.2f mm (deepest) | | |\n", ref.activity,
+                run.deepest_quadriceps_penetration / units::kMillimetre);
+    CHECK(run.deepest_quadriceps_penetration < 0.5e-3);
     const RunSummary s = CalcRunSummary(results);
     const double pf_bw = s.pf_force_N.value / kBodyWeight;
     const double pf_deg = s.pf_force_N.flexion / units::kDegree;
@@ -117,6 +153,29 @@ TEST_CASE("Validation: knee bend, sit down and stand up on the built-in implant 
     ReportBand((std::string(ref.activity) + " peak PF force (BW)").c_str(), pf_bw, 2.6, 3.7);
     ReportBand((std::string(ref.activity) + " medial share").c_str(), s.medial_share_at_peak_total, 0.34, 0.50);
   }
+}
+
+void PrintTableHeader(const std::string& implant) {
+  std::printf("\nkneesim validation, implant %s, default parameters (BW = 981 N)\n", implant.c_str());
+  std::printf("| activity | quantity | kneesim | published model | in vivo |\n|---|---|---|---|---|\n");
+}
+
+}  // namespace
+
+TEST_CASE("Validation: knee bend, sit down and stand up on the built-in implant against the published values",
+          "[validation][workflow]") {
+  const ImplantDescription implant = ReadImplantDescription(std::filesystem::path(KNEESIM_SOURCE_DIR) / "meshes" /
+                                                            "kneesim-uc-size4" / "implant.toml");
+  PrintTableHeader(implant.name);
+  for (const Published& ref : kPublished) ValidateActivity(implant, ref);
+}
+
+TEST_CASE("Validation: knee bend on the Grand Challenge 6 implant against the published values",
+          "[validation][workflow][gc6]") {
+  KNEESIM_REQUIRE_GC6_OR_SKIP();
+  const ImplantDescription implant = LoadGc6DmImplant(test::Gc6Dir());
+  PrintTableHeader(implant.name);
+  ValidateActivity(implant, kPublished[0]);
 }
 
 }  // namespace kneesim

@@ -41,6 +41,9 @@ struct KneeForces {
   Vector3 f_mcl_on_insert = Vector3::Zero(), f_lcl_on_insert = Vector3::Zero();  ///< N
   double mcl_length = 0.0, lcl_length = 0.0;  ///< m
   double quadriceps_tension = 0.0;  ///< N
+  /// Force of the wrapped quadriceps lines on the trochlea (tendo-femoral contact),
+  /// on the femur, N; zero while the lines run straight.
+  Vector3 f_quadriceps_wrap_on_femur = Vector3::Zero();
 };
 
 class KneeEquilibrium : public NonlinearSystem {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "kneesim/implant/implant_description.h"
+#include "kneesim/mechanics/cable_wrap.h"
 #include "kneesim/mechanics/mesh_contact.h"
 #include "kneesim/mechanics/tension_spring.h"
 #include "kneesim/model/knee_parameters.h"
@@ -51,6 +52,13 @@ class KneeModel {
   const std::vector<TensionSpring>& patellar_tendon_springs() const { return pt_springs_; }
   /// Quadriceps lines: A = femur (origin, p_A in F), B = patella (p_B in P).
   const std::vector<TissueLine>& quadriceps_lines() const { return quadriceps_; }
+  /// The cylinder (in F) quadriceps line k wraps over, or null when the lines run straight.
+  const WrapCylinder* quadriceps_wrap(int k) const {
+    return quadriceps_wraps_F_.empty() ? nullptr : &quadriceps_wraps_F_.at(k);
+  }
+  /// Quadriceps line k's path in G at femur pose X_GF and patella pose X_GP, and the
+  /// point its pull on the patella aims at (the origin, or the wrap's tangent point).
+  WrappedPath CalcQuadricepsPath(int k, const RigidTransform& X_GF, const RigidTransform& X_GP) const;
   /// Collaterals: A = femur (epicondyle in F), B = insert (attachment in I).
   const TissueLine& mcl() const { return mcl_; }
   const TissueLine& lcl() const { return lcl_; }
@@ -68,6 +76,7 @@ class KneeModel {
   std::vector<TissueLine> patellar_tendon_;
   std::vector<TensionSpring> pt_springs_;
   std::vector<TissueLine> quadriceps_;
+  std::vector<WrapCylinder> quadriceps_wraps_F_;  ///< one per line, or none
   TissueLine mcl_, lcl_;
 };
 

@@ -25,6 +25,12 @@ struct PatellarTendonParameters {
 /// tendon carry the split's target.
 struct QuadricepsParameters {
   int lines = 2;  ///< lines of action, spread medial to lateral, equal shares
+  /// Whether the lines wrap over the trochlea (a cylinder about the flexion axis
+  /// through C, resting on the surface under each line; see KneeModel) instead of
+  /// running straight to their origins, which from about 70 deg of flexion passes
+  /// through the femur.
+  bool wrap_over_trochlea = true;
+  double wrap_clearance = 0.0;  ///< m, added to the wrap radius (e.g. the tendon's half-thickness)
 };
 
 /// Medial and lateral collateral ligaments: springs from the femoral epicondyles to
