@@ -6,6 +6,7 @@
 //
 //   ./build/kneesim_bench            contact evaluations and one knee-bend cycle
 //   ./build/kneesim_bench --contact  contact evaluations only
+//   ./build/kneesim_bench --cycle    the knee-bend cycles only
 //   ./build/kneesim_bench --sweep    the published 3 x 7 sweep (tendon stiffness x patella
 //                                    height, knee bend) with 1 and 2 workers
 //   ./build/kneesim_bench --mesh-convergence   the downward knee bend at 2, 1.4, 1, 0.7 mm
@@ -200,6 +201,12 @@ void BenchCycle(const std::string& name, const ImplantDescription& implant, cons
               "peak resident memory %.0f MB\n",
               name.c_str(), samples, loads.samples.size(), t, samples / t, double(iterations) / std::max(1, samples),
               usage.ru_maxrss / 1024.0);
+  for (const auto& [pair, contact] : {std::pair<const char*, const MeshContactState*>{"tibio-femoral", &state.tibiofemoral},
+                                      {"patello-femoral", &state.patellofemoral}}) {
+    const ProximityCounters& c = contact->counters;
+    std::printf("%-18s knee bend, %s closest-point queries per cycle: local %lld, walk steps %lld, global %lld\n",
+                name.c_str(), pair, (long long)c.local_queries, (long long)c.walk_steps, (long long)c.global_queries);
+  }
   // What a run pays for its checkpoints (kCheckpointIntervalSamples): one with every
   // sample of the cycle, written and read back.
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "kneesim-bench-checkpoint.bin";
@@ -284,6 +291,7 @@ int main(int argc, char** argv) {
   const bool contact_only = argc > 1 && std::strcmp(argv[1], "--contact") == 0;
   const bool sweep = argc > 1 && std::strcmp(argv[1], "--sweep") == 0;
   const bool mesh = argc > 1 && std::strcmp(argv[1], "--mesh-convergence") == 0;
+  const bool cycle_only = argc > 1 && std::strcmp(argv[1], "--cycle") == 0;
   const std::filesystem::path root(KNEESIM_SOURCE_DIR);
   const std::filesystem::path gc6 = std::filesystem::path(KNEESIM_SHARED_DIR) / "implants" / "gc6-dm";
   try {
@@ -297,11 +305,13 @@ int main(int argc, char** argv) {
       BenchMeshConvergence(loads);
       return 0;
     }
-    BenchAnalyticPairs();
-    BenchContact("kneesim-uc-size4", uc, loads);
     const bool have_gc6 = std::filesystem::is_directory(gc6);
-    if (have_gc6) BenchContact("gc6-dm", LoadGc6DmImplant(gc6), loads);
-    else std::printf("gc6-dm: %s absent, skipped\n", gc6.string().c_str());
+    if (!have_gc6) std::printf("gc6-dm: %s absent, skipped\n", gc6.string().c_str());
+    if (!cycle_only) {
+      BenchAnalyticPairs();
+      BenchContact("kneesim-uc-size4", uc, loads);
+      if (have_gc6) BenchContact("gc6-dm", LoadGc6DmImplant(gc6), loads);
+    }
     if (contact_only) return 0;
     BenchCycle("kneesim-uc-size4", uc, loads);
     if (have_gc6) BenchCycle("gc6-dm", LoadGc6DmImplant(gc6), loads);

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "kneesim/common/error.h"
-#include "kneesim/math/rotation.h"
+#include "kneesim/mechanics/tension_spring.h"
 
 namespace kneesim {
 namespace {
@@ -58,12 +58,17 @@ WrapCylinder WrapCylinder::Transformed(const RigidTransform& X) const {
   return c;
 }
 
-WrappedPath CalcWrappedPath(const WrapCylinder& cylinder, const Vector3& x_A, const Vector3& x_B) {
-  KNEESIM_DEMAND(cylinder.radius > 0);
+WrappedPath MakeStraightPath(const Vector3& x_A, const Vector3& x_B) {
   WrappedPath path;
   path.tangent_B = x_A;
   path.tangent_A = x_B;
   path.length = (x_A - x_B).norm();
+  return path;
+}
+
+WrappedPath CalcWrappedPath(const WrapCylinder& cylinder, const Vector3& x_A, const Vector3& x_B) {
+  KNEESIM_DEMAND(cylinder.radius > 0);
+  WrappedPath path = MakeStraightPath(x_A, x_B);
   const double r = cylinder.radius;
   const CylinderCoordinates B = ToCylinder(cylinder, x_B), A = ToCylinder(cylinder, x_A);
   if (B.distance <= r || A.distance <= r) return path;
@@ -103,39 +108,38 @@ std::vector<Vector3> WrappedPath::CalcPolyline(const WrapCylinder& cylinder, con
 
 Vector3 ApplyWrappedPullingForce(double tension, const WrapCylinder& cylinder, const Vector3& o_A,
                                  const Vector3& x_A, const Vector3& o_B, const Vector3& x_B,
-                                 PairWrench* pair, WrappedPath* path_out) {
-  // Direction of the pull on B at a displaced pair: [dtheta_A; do_A; dtheta_B; do_B].
-  auto pull_direction = [&](const Eigen::Matrix<double, 12, 1>& d, WrappedPath* path) {
-    RigidTransform X_A = RigidTransform::Identity(), X_B = RigidTransform::Identity();
-    X_A.linear() = ExpSO3(d.segment<3>(0));
-    X_A.translation() = o_A + d.segment<3>(3) - X_A.linear() * o_A;
-    X_B.linear() = ExpSO3(d.segment<3>(6));
-    X_B.translation() = o_B + d.segment<3>(9) - X_B.linear() * o_B;
-    const Vector3 b = X_B * x_B;
-    const WrappedPath p = CalcWrappedPath(cylinder.Transformed(X_A), X_A * x_A, b);
-    if (path) *path = p;
-    return Vector3((b - p.tangent_B).normalized());
-  };
-  WrappedPath path;
-  const Vector3 e = pull_direction(Eigen::Matrix<double, 12, 1>::Zero(), &path);
-  KNEESIM_DEMAND((x_B - path.tangent_B).norm() > 0);
+                                 bool with_stiffness, PairWrench* pair, WrappedPath* path_out) {
+  const WrappedPath path = CalcWrappedPath(cylinder, x_A, x_B);
+  if (path_out) *path_out = path;
+  if (!path.wrapped) return ApplyPullingForce(tension, o_A, x_A, o_B, x_B, pair);
+  const Vector3 e = (x_B - path.tangent_B).normalized();
+  Matrix3x12 D = Matrix3x12::Zero();
+  if (!with_stiffness) {
+    pair->AddPointForce(o_A, o_B, x_B, ReactionPoint::kMovesWithB, x_B, -tension * e, D);
+    return -e;
+  }
 
+  // Direction of the pull on B at a displaced pair: [dtheta_A; do_A; dtheta_B; do_B].
+  auto pull_direction = [&](const Vector12& d) {
+    const RigidTransform X_A = CalcDisplacementMotion(o_A, d.segment<3>(0), d.segment<3>(3));
+    const RigidTransform X_B = CalcDisplacementMotion(o_B, d.segment<3>(6), d.segment<3>(9));
+    const Vector3 b = X_B * x_B;
+    return Vector3((b - CalcWrappedPath(cylinder.Transformed(X_A), X_A * x_A, b).tangent_B).normalized());
+  };
   // Steps: 1e-6 rad, 1e-7 m (SI lengths of about 0.1 m), central differences.
-  Matrix3x12 D;
   for (int k = 0; k < 12; ++k) {
     const double h = (k % 6) < 3 ? 1e-6 : 1e-7;
-    Eigen::Matrix<double, 12, 1> d = Eigen::Matrix<double, 12, 1>::Zero();
+    Vector12 d = Vector12::Zero();
     d(k) = h;
-    const Vector3 plus = pull_direction(d, nullptr);
+    const Vector3 plus = pull_direction(d);
     d(k) = -h;
-    const Vector3 minus = pull_direction(d, nullptr);
+    const Vector3 minus = pull_direction(d);
     D.col(k) = -tension * (plus - minus) / (2 * h);
   }
-  // The reaction's point moves along the line of action to first order (the tangent
-  // point slides along the cable), so treating it as a point of A is exact for the
-  // force and for A's moment up to the slide across the line.
-  pair->AddPointForce(o_A, o_B, path.tangent_B, ReactionPoint::kMovesWithA, x_B, -tension * e, D);
-  if (path_out) *path_out = path;
+  // A's reaction acts on the line of the free segment, so at x_B as well as at the
+  // tangent point; x_B moves with B, while the tangent point slides over the cylinder
+  // across the line as well as along it when B moves, which would change A's moment.
+  pair->AddPointForce(o_A, o_B, x_B, ReactionPoint::kMovesWithB, x_B, -tension * e, D);
   return -e;
 }
 

@@ -4,6 +4,13 @@
 
 namespace kneesim {
 
+RigidTransform CalcDisplacementMotion(const Vector3& o, const Vector3& dtheta, const Vector3& d_o) {
+  RigidTransform X = RigidTransform::Identity();
+  X.linear() = ExpSO3(dtheta);
+  X.translation() = o + d_o - X.linear() * o;
+  return X;
+}
+
 Eigen::Matrix<double, 3, 6> CalcPointJacobian(const Vector3& x, const Vector3& o) {
   Eigen::Matrix<double, 3, 6> J;
   J.leftCols<3>() = -Skew(x - o);

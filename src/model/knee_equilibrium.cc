@@ -146,9 +146,10 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
     Vector3 df_dT, x_reaction = x_A;
     if (const WrapCylinder* wrap_F = model_.quadriceps_wrap(int(k))) {
       WrappedPath path;
-      df_dT = ApplyWrappedPullingForce(share, wrap_F->Transformed(X_GF), o_F, x_A, o_P, x_B, &pair, &path);
+      df_dT = ApplyWrappedPullingForce(share, wrap_F->Transformed(X_GF), o_F, x_A, o_P, x_B, with_stiffness, &pair,
+                                       &path);
       x_reaction = path.tangent_B;
-      if (path.wrapped) f_wrap_on_femur += share * ((x_B - path.tangent_B).normalized() - (path.tangent_A - x_A).normalized());
+      if (forces && path.wrapped) f_wrap_on_femur += share * ((x_B - path.tangent_B).normalized() - (path.tangent_A - x_A).normalized());
     } else {
       df_dT = ApplyPullingForce(share, o_F, x_A, o_P, x_B, &pair);
     }

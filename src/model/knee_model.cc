@@ -164,11 +164,7 @@ WrappedPath KneeModel::CalcQuadricepsPath(int line_index, const RigidTransform& 
   const TissueLine& line = quadriceps_.at(line_index);
   const Vector3 x_A = X_GF * line.p_A, x_B = X_GP * line.p_B;
   if (const WrapCylinder* wrap = quadriceps_wrap(line_index)) return CalcWrappedPath(wrap->Transformed(X_GF), x_A, x_B);
-  WrappedPath straight;
-  straight.tangent_B = x_A;
-  straight.tangent_A = x_B;
-  straight.length = (x_A - x_B).norm();
-  return straight;
+  return MakeStraightPath(x_A, x_B);
 }
 
 }  // namespace kneesim

@@ -38,7 +38,28 @@ Vector3 CalcIntrinsicXyz(const RotationMatrix& R) {
                  std::atan2(-R(0, 1), R(0, 0)));
 }
 
+// PredictConfiguration extrapolates at most this multiple of the last flexion step.
+constexpr double kMaxPredictorRatio = 2.0;
+
 }  // namespace
+
+KneeConfiguration PredictConfiguration(const KneeConfiguration& before, const KneeConfiguration& last,
+                                       double flexion) {
+  KneeConfiguration q = last;
+  q.flexion = flexion;
+  const double last_step = last.flexion - before.flexion;
+  if (std::abs(last_step) < 1e-9) return q;
+  const double r = (flexion - last.flexion) / last_step;
+  if (!(r > 0 && r <= kMaxPredictorRatio)) return q;
+  q.phi += r * (last.phi - before.phi);
+  q.psi += r * (last.psi - before.psi);
+  q.p_GI += r * (last.p_GI - before.p_GI);
+  q.quadriceps_tension += r * (last.quadriceps_tension - before.quadriceps_tension);
+  const Vector3 rotation = LogSO3(last.X_GP.linear() * before.X_GP.linear().transpose());
+  q.X_GP.linear() = ExpSO3(r * rotation) * last.X_GP.linear();
+  q.X_GP.translation() += r * (last.X_GP.translation() - before.X_GP.translation());
+  return q;
+}
 
 QuasiStaticCycleSolver::QuasiStaticCycleSolver(const KneeModel& model)
     : model_(model), newton_(std::make_unique<NewtonSolver>(KneeEquilibrium::kSize)) {}
@@ -208,6 +229,8 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
                                                  KneeState* state) const {
   const auto start = std::chrono::steady_clock::now();
   const KneeParameters& p = model_.parameters();
+  const KneeConfiguration q_last = state->q;
+  if (state->has_q_before) state->q = PredictConfiguration(state->q_before, q_last, load.flexion);
   state->q.flexion = load.flexion;
   if (!state->collaterals_calibrated) CalibrateCollaterals(load, state);
 
@@ -320,6 +343,8 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
     state->p_FP_reference = R_GF.transpose() * (state->q.X_GP.translation() - model_.p_GC());
     state->kinematic_reference_set = true;
   }
+  state->q_before = q_last;
+  state->has_q_before = state->solved_samples > 0;
   ++state->solved_samples;
 
   result.split = split;

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "kneesim/math/rotation.h"
+#include "kneesim/mechanics/tension_spring.h"
 
 namespace kneesim {
 namespace {
@@ -23,11 +24,8 @@ WrapCylinder Trochlea() {
 // Length of the path after the pair is displaced by d = [dtheta_A; do_A; dtheta_B; do_B].
 double DisplacedLength(const WrapCylinder& c, const Vector3& o_A, const Vector3& x_A, const Vector3& o_B,
                        const Vector3& x_B, const Eigen::Matrix<double, 12, 1>& d) {
-  RigidTransform X_A = RigidTransform::Identity(), X_B = RigidTransform::Identity();
-  X_A.linear() = ExpSO3(d.segment<3>(0));
-  X_A.translation() = o_A + d.segment<3>(3) - X_A.linear() * o_A;
-  X_B.linear() = ExpSO3(d.segment<3>(6));
-  X_B.translation() = o_B + d.segment<3>(9) - X_B.linear() * o_B;
+  const RigidTransform X_A = CalcDisplacementMotion(o_A, d.segment<3>(0), d.segment<3>(3));
+  const RigidTransform X_B = CalcDisplacementMotion(o_B, d.segment<3>(6), d.segment<3>(9));
   return CalcWrappedPath(c.Transformed(X_A), X_A * x_A, X_B * x_B).length;
 }
 
@@ -106,7 +104,7 @@ TEST_CASE("cable wrap: the wrench does the virtual work of a constant tension, -
     const Vector3 x_B = o_B + Vector3(jitter(rng), -0.004 + 0.5 * jitter(rng), 0.006 + 0.5 * jitter(rng));
     PairWrench pair;
     WrappedPath path;
-    ApplyWrappedPullingForce(T, c, o_A, x_A, o_B, x_B, &pair, &path);
+    ApplyWrappedPullingForce(T, c, o_A, x_A, o_B, x_B, true, &pair, &path);
     wrapped += path.wrapped;
     for (int k = 0; k < 12; ++k) {
       const double h = (k % 6) < 3 ? 1e-6 : 1e-7;
@@ -129,7 +127,7 @@ TEST_CASE("cable wrap: the force stiffness on B is the derivative of the force",
   const Vector3 o_A = Vector3::Zero(), o_B(0.01, 0.026, -0.040);
   const Vector3 x_A(0.012, 0.034, 0.18), x_B = o_B + Vector3(0.001, -0.004, 0.006);
   PairWrench pair;
-  ApplyWrappedPullingForce(T, c, o_A, x_A, o_B, x_B, &pair);
+  ApplyWrappedPullingForce(T, c, o_A, x_A, o_B, x_B, true, &pair);
   REQUIRE(CalcWrappedPath(c, x_A, x_B).wrapped);
   // Move B's origin along each axis and compare the change of the force on B.
   for (int i = 0; i < 3; ++i) {
@@ -137,11 +135,48 @@ TEST_CASE("cable wrap: the force stiffness on B is the derivative of the force",
     Vector3 step = Vector3::Zero();
     step(i) = h;
     PairWrench plus, minus;
-    ApplyWrappedPullingForce(T, c, o_A, x_A, o_B + step, x_B + step, &plus);
-    ApplyWrappedPullingForce(T, c, o_A, x_A, o_B - step, x_B - step, &minus);
+    ApplyWrappedPullingForce(T, c, o_A, x_A, o_B + step, x_B + step, true, &plus);
+    ApplyWrappedPullingForce(T, c, o_A, x_A, o_B - step, x_B - step, true, &minus);
     const Vector3 df = (plus.wrench.segment<3>(9) - minus.wrench.segment<3>(9)) / (2 * h);
     CHECK((pair.stiffness.block<3, 1>(9, 9 + i) - df).norm() < 1e-4 * (T / 0.05));
   }
+  // The whole 12 x 12 stiffness, A's moment included: central differences of the
+  // wrench with both bodies displaced (moments about the displaced origins).
+  for (int k = 0; k < 12; ++k) {
+    const double h = (k % 6) < 3 ? 1e-6 : 1e-7;
+    Vector12 wrench[2];
+    for (int side = 0; side < 2; ++side) {
+      Vector12 d = Vector12::Zero();
+      d(k) = side == 0 ? h : -h;
+      const RigidTransform X_A = CalcDisplacementMotion(o_A, d.segment<3>(0), d.segment<3>(3));
+      const RigidTransform X_B = CalcDisplacementMotion(o_B, d.segment<3>(6), d.segment<3>(9));
+      PairWrench displaced;
+      ApplyWrappedPullingForce(T, c.Transformed(X_A), X_A * o_A, X_A * x_A, X_B * o_B, X_B * x_B, false, &displaced);
+      wrench[side] = displaced.wrench;
+    }
+    const Vector12 numeric = (wrench[0] - wrench[1]) / (2 * h);
+    INFO("coordinate " << k << ": analytic " << pair.stiffness.col(k).transpose() << "\nnumeric " << numeric.transpose());
+    // N/m and N m/rad of order T / 0.05 m and T x 0.1 m: 1e-4 of those.
+    CHECK((pair.stiffness.col(k) - numeric).norm() < 1e-4 * (k % 6 < 3 ? T * 0.1 : T / 0.05));
+  }
+  // Without the stiffness the wrench is the same, to the last bit.
+  PairWrench forces_only;
+  ApplyWrappedPullingForce(T, c, o_A, x_A, o_B, x_B, false, &forces_only);
+  CHECK(forces_only.wrench == pair.wrench);
+}
+
+TEST_CASE("cable wrap: a line that clears the cylinder is the straight pulling force, stiffness included",
+          "[cable_wrap]") {
+  const WrapCylinder c = Trochlea();
+  const double T = 800.0;
+  const Vector3 o_A = Vector3::Zero(), o_B(0.002, 0.045, -0.020);
+  const Vector3 x_A(0, 0.045, 0.15), x_B = o_B + Vector3(0, -0.002, 0.004);
+  REQUIRE_FALSE(CalcWrappedPath(c, x_A, x_B).wrapped);
+  PairWrench wrapped, straight;
+  const Vector3 df_dT = ApplyWrappedPullingForce(T, c, o_A, x_A, o_B, x_B, true, &wrapped);
+  CHECK(df_dT == ApplyPullingForce(T, o_A, x_A, o_B, x_B, &straight));
+  CHECK(wrapped.wrench == straight.wrench);
+  CHECK(wrapped.stiffness == straight.stiffness);
 }
 
 }  // namespace

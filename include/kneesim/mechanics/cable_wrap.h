@@ -40,6 +40,9 @@ struct WrappedPath {
                                     const Vector3& x_B, int arc_points) const;
 };
 
+/// The straight segment from x_B to x_A (no cylinder, or one it clears).
+WrappedPath MakeStraightPath(const Vector3& x_A, const Vector3& x_B);
+
 /// The path between origin x_A and insertion x_B (W) around `cylinder` (W). An end
 /// inside the cylinder gives the straight path: there is no tangent from inside.
 WrappedPath CalcWrappedPath(const WrapCylinder& cylinder, const Vector3& x_A, const Vector3& x_B);
@@ -47,11 +50,12 @@ WrappedPath CalcWrappedPath(const WrapCylinder& cylinder, const Vector3& x_A, co
 /// A force of tension T along the wrapped path: it pulls material point x_B of B
 /// (origin o_B) toward its tangent point; the reaction acts on A (origin o_A), which
 /// carries the cylinder (given in W at A's current pose) and the origin x_A. Adds the
-/// wrench and its stiffness (by central differences of the path: the wrapped
-/// direction depends on the whole path, not only on the free segment) to `pair`.
+/// wrench to `pair`, and if `with_stiffness` its stiffness: by central differences of
+/// the path where it wraps (the wrapped direction depends on the whole path, not only
+/// on the free segment), analytic where it is straight (ApplyPullingForce).
 /// Returns df_B/dT, and the path in `path` if not null.
 Vector3 ApplyWrappedPullingForce(double tension, const WrapCylinder& cylinder, const Vector3& o_A,
                                  const Vector3& x_A, const Vector3& o_B, const Vector3& x_B,
-                                 PairWrench* pair, WrappedPath* path = nullptr);
+                                 bool with_stiffness, PairWrench* pair, WrappedPath* path = nullptr);
 
 }  // namespace kneesim

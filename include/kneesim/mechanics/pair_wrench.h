@@ -41,6 +41,11 @@ struct PairWrench {
                      const Matrix3x12& df_B);
 };
 
+/// The rigid motion (W to W) of a body with origin o displaced by [dtheta; do]: a
+/// rotation ExpSO3(dtheta) about o, then the origin moved by do. Finite-difference
+/// stiffnesses use it to move a pair by each of its 12 coordinates.
+RigidTransform CalcDisplacementMotion(const Vector3& o, const Vector3& dtheta, const Vector3& d_o);
+
 /// Derivative of the displacement of material point x of a body (origin o) with
 /// respect to that body's [dtheta; do]: [-Skew(x - o), I] (3x6).
 Eigen::Matrix<double, 3, 6> CalcPointJacobian(const Vector3& x, const Vector3& o);

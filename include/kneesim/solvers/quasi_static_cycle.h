@@ -16,6 +16,17 @@
 
 namespace kneesim {
 
+/// The start of a sample's solve at `flexion` (rad): the last solved configuration
+/// `last`, moved on along the secant through the one before it, q = last + r (last -
+/// before), r = (flexion - last.flexion) / (last.flexion - before.flexion), rotations
+/// on SO(3). Started with only the flexion moved, the femur revolving about C lifts
+/// off the insert or sinks into it by more than the contact's penetration in deep
+/// flexion, and Newton starts without contact stiffness in the insert's z (a singular
+/// Jacobian). `last` with the new flexion where the movement reverses (r <= 0),
+/// stands still, or steps more than twice as far (r > 2).
+KneeConfiguration PredictConfiguration(const KneeConfiguration& before, const KneeConfiguration& last,
+                                       double flexion);
+
 class QuasiStaticCycleSolver {
  public:
   explicit QuasiStaticCycleSolver(const KneeModel& model);
