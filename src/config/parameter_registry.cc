@@ -102,7 +102,7 @@ const std::vector<Entry>& Entries() {
       e.get_text = [](const KneeParameters& p) { return ToString(p.contact.law.kind); };
       v.push_back(e);
     }
-    v.push_back(Real("contact.penalty_N_per_mm3", [](KneeParameters& p) { return &p.contact.law.penalty; }, 1e12,
+    v.push_back(Real("contact.penalty_N_per_mm3", [](KneeParameters& p) { return &p.contact.law.penalty; }, 1e9,
                      0, true, inf, "Augmented-Lagrangian penalty per unit area (pressure per penetration)."));
     v.push_back(Real("contact.onset_pressure_MPa", [](KneeParameters& p) { return &p.contact.law.onset_pressure; },
                      kMegapascal, 0, false, inf,

@@ -21,6 +21,10 @@ TEST_CASE("configuration text and file give the same parameters", "[config][reli
   // 300 N/mm is 3e5 N/m exactly in double arithmetic (300 * 1000).
   CHECK(from_text.patellar_tendon.stiffness == 300.0 * units::kNewtonPerMillimetre);
   CHECK(from_text.contact.friction.coefficient == 0.08);
+  // A penalty per unit area: 1 N/mm^3 is 1 N / 1e-9 m^3 = 1e9 Pa/m.
+  KneeParameters penalty;
+  ApplyConfigurationText("[contact]\npenalty_N_per_mm3 = 350\n", "memory.toml", &penalty);
+  CHECK(penalty.contact.law.penalty == Approx(350e9).epsilon(1e-15));
 
   test::ScratchDir dir;
   const auto path = dir / "model.toml";

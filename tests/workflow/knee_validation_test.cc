@@ -69,10 +69,12 @@ struct CycleRun {
   double deepest_quadriceps_penetration = 0.0;  // m, over the cycle
 };
 
-CycleRun RunCycle(const ImplantDescription& implant, const std::string& activity) {
+// Solves the activity's first `samples` samples (all if < 0).
+CycleRun RunCycle(const ImplantDescription& implant, const std::string& activity,
+                  const KneeParameters& parameters = KneeParameters{}, int samples = -1) {
   const std::filesystem::path root(KNEESIM_SOURCE_DIR);
   const LoadSeries loads = ReadLoadSeries(root / "loads" / (activity + ".csv"), LoadReadOptions{});
-  const KneeModel model(implant, KneeParameters{});
+  const KneeModel model(implant, parameters);
   const QuasiStaticCycleSolver solver(model);
   KneeState state = solver.MakeInitialState();
   CycleRun run;
@@ -80,7 +82,7 @@ CycleRun RunCycle(const ImplantDescription& implant, const std::string& activity
     run.results.push_back(r);
     run.deepest_quadriceps_penetration =
         std::max(run.deepest_quadriceps_penetration, CalcDeepestQuadricepsPenetration(model, r));
-  });
+  }, 0, samples);
   return run;
 }
 
@@ -160,6 +162,19 @@ void PrintTableHeader(const std::string& implant) {
   std::printf("| activity | quantity | kneesim | published model | in vivo |\n|---|---|---|---|---|\n");
 }
 
+// Root-mean-square difference of two moment curves over the cycle, relative to the
+// largest magnitude of the reference curve: how "curves differ by x %" is read here.
+double CalcRelativeCurveDifference(const std::vector<SampleResult>& a, const std::vector<SampleResult>& reference,
+                                   int axis) {
+  double sum_sq = 0.0, peak = 0.0;
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    const double m_ref = reference[i].forces.m_contact_on_femur_O(axis);
+    sum_sq += std::pow(a[i].forces.m_contact_on_femur_O(axis) - m_ref, 2);
+    peak = std::max(peak, std::abs(m_ref));
+  }
+  return std::sqrt(sum_sq / double(reference.size())) / peak;
+}
+
 }  // namespace
 
 TEST_CASE("Validation: knee bend, sit down and stand up on the built-in implant against the published values",
@@ -176,6 +191,46 @@ TEST_CASE("Validation: knee bend on the Grand Challenge 6 implant against the pu
   const ImplantDescription implant = LoadGc6DmImplant(test::Gc6Dir());
   PrintTableHeader(implant.name);
   ValidateActivity(implant, kPublished[0]);
+}
+
+// The published model's rigid and elastoplastic inserts gave tibial moment curves
+// within 4 % of each other and peak PF forces of 2539 and 2581 N (reference-values.md).
+// Here: the rigid polyethylene (augmented Lagrangian, penetration below 0.01 mm)
+// against the compliant one (elastic foundation, the default), over the knee bend's
+// first 150 samples (0 to 49 deg): the rigid law needs minutes for them and about
+// 20 for the whole cycle (README, "Known problems"), too long for every test run.
+TEST_CASE("Validation: rigid against compliant polyethylene in the knee bend, against the published 4 %",
+          "[validation][workflow][rigid]") {
+  constexpr int kSamples = 150;
+  const ImplantDescription implant = ReadImplantDescription(std::filesystem::path(KNEESIM_SOURCE_DIR) / "meshes" /
+                                                            "kneesim-uc-size4" / "implant.toml");
+  KneeParameters rigid_parameters;
+  rigid_parameters.contact.law.kind = ContactLawKind::kAugmentedLagrangian;
+  REQUIRE(KneeParameters{}.contact.law.kind == ContactLawKind::kElasticFoundation);
+  const CycleRun compliant = RunCycle(implant, "knee_bend", KneeParameters{}, kSamples);
+  const CycleRun rigid = RunCycle(implant, "knee_bend", rigid_parameters, kSamples);
+  REQUIRE(compliant.results.size() == kSamples);
+  REQUIRE(rigid.results.size() == kSamples);  // every sample converged with the rigid law too
+  double deepest = 0.0;
+  for (const SampleResult& r : rigid.results) deepest = std::max(deepest, r.diagnostics.max_penetration);
+  CHECK(deepest <= rigid_parameters.contact.law.penetration_tolerance);  // the rigid law's own claim
+
+  std::printf("\nkneesim validation, rigid (augmented Lagrangian) against compliant (elastic foundation) "
+              "polyethylene, knee bend samples 0-%d (%.0f-%.0f deg), %s\n| quantity | rigid vs compliant | published (rigid vs elastoplastic) |\n"
+              "|---|---|---|\n",
+              kSamples - 1, compliant.results.front().flexion / units::kDegree,
+              compliant.results.back().flexion / units::kDegree, implant.name.c_str());
+  const char* axes[3] = {"M_x", "M_y", "M_z"};
+  for (int axis = 0; axis < 3; ++axis) {
+    const double difference = CalcRelativeCurveDifference(rigid.results, compliant.results, axis);
+    std::printf("| tibial moment %s: RMS difference / peak | %.1f %% | < 4 %% |\n", axes[axis], 100 * difference);
+    ReportBand((std::string("rigid vs compliant ") + axes[axis] + " curve difference").c_str(), difference, 0.0, 0.04);
+  }
+  const RunSummary s_rigid = CalcRunSummary(rigid.results), s_compliant = CalcRunSummary(compliant.results);
+  std::printf("| peak PF force in these samples | %.0f N vs %.0f N (ratio %.3f) | whole cycle: 2539 N vs 2581 N (ratio 0.984) |\n",
+              s_rigid.pf_force_N.value, s_compliant.pf_force_N.value,
+              s_rigid.pf_force_N.value / s_compliant.pf_force_N.value);
+  std::printf("| deepest penetration | %.4f mm (rigid) | |\n", deepest / units::kMillimetre);
 }
 
 }  // namespace kneesim
