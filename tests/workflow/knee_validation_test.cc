@@ -196,12 +196,10 @@ TEST_CASE("Validation: knee bend on the Grand Challenge 6 implant against the pu
 // The published model's rigid and elastoplastic inserts gave tibial moment curves
 // within 4 % of each other and peak PF forces of 2539 and 2581 N (reference-values.md).
 // Here: the rigid polyethylene (augmented Lagrangian, penetration below 0.01 mm)
-// against the compliant one (elastic foundation, the default), over the knee bend's
-// first 150 samples (0 to 49 deg): the rigid law needs minutes for them and about
-// 20 for the whole cycle (README, "Known problems"), too long for every test run.
+// against the compliant one (elastic foundation, the default), whole knee bend.
 TEST_CASE("Validation: rigid against compliant polyethylene in the knee bend, against the published 4 %",
           "[validation][workflow][rigid]") {
-  constexpr int kSamples = 150;
+  constexpr int kSamples = 601;
   const ImplantDescription implant = ReadImplantDescription(std::filesystem::path(KNEESIM_SOURCE_DIR) / "meshes" /
                                                             "kneesim-uc-size4" / "implant.toml");
   KneeParameters rigid_parameters;
@@ -216,10 +214,9 @@ TEST_CASE("Validation: rigid against compliant polyethylene in the knee bend, ag
   CHECK(deepest <= rigid_parameters.contact.law.penetration_tolerance);  // the rigid law's own claim
 
   std::printf("\nkneesim validation, rigid (augmented Lagrangian) against compliant (elastic foundation) "
-              "polyethylene, knee bend samples 0-%d (%.0f-%.0f deg), %s\n| quantity | rigid vs compliant | published (rigid vs elastoplastic) |\n"
-              "|---|---|---|\n",
-              kSamples - 1, compliant.results.front().flexion / units::kDegree,
-              compliant.results.back().flexion / units::kDegree, implant.name.c_str());
+              "polyethylene, knee bend (%d samples), %s\n"
+              "| quantity | rigid vs compliant | published (rigid vs elastoplastic) |\n|---|---|---|\n",
+              kSamples, implant.name.c_str());
   const char* axes[3] = {"M_x", "M_y", "M_z"};
   for (int axis = 0; axis < 3; ++axis) {
     const double difference = CalcRelativeCurveDifference(rigid.results, compliant.results, axis);
@@ -227,7 +224,7 @@ TEST_CASE("Validation: rigid against compliant polyethylene in the knee bend, ag
     ReportBand((std::string("rigid vs compliant ") + axes[axis] + " curve difference").c_str(), difference, 0.0, 0.04);
   }
   const RunSummary s_rigid = CalcRunSummary(rigid.results), s_compliant = CalcRunSummary(compliant.results);
-  std::printf("| peak PF force in these samples | %.0f N vs %.0f N (ratio %.3f) | whole cycle: 2539 N vs 2581 N (ratio 0.984) |\n",
+  std::printf("| peak PF force | %.0f N vs %.0f N (ratio %.3f) | 2539 N vs 2581 N (ratio 0.984) |\n",
               s_rigid.pf_force_N.value, s_compliant.pf_force_N.value,
               s_rigid.pf_force_N.value / s_compliant.pf_force_N.value);
   std::printf("| deepest penetration | %.4f mm (rigid) | |\n", deepest / units::kMillimetre);

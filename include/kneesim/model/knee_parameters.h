@@ -53,12 +53,15 @@ struct LoadSplitParameters {
 };
 
 /// The knee's default normal law: the elastic foundation of the polyethylene below.
-/// (The augmented Lagrangian, rigid polyethylene, is the option "augmented-lagrangian";
-/// on kneesim's implant its Uzawa loop needs up to a dozen re-solves per sample,
-/// about 1.8 s per sample against 0.05 s, see the README's "Known problems".)
+/// The augmented Lagrangian (rigid polyethylene) is the option "augmented-lagrangian",
+/// about 35 times slower on kneesim's implant (README, "Known problems"). Its penalty,
+/// 1000 N/mm^3, is stiffer than the compliant polyethylene's 347 N/mm^3, as a rigid
+/// insert's must be: with 100 N/mm^3 the multipliers carried most of the load, the knee
+/// bend needed up to 20 Uzawa updates per sample and stopped at 85 deg.
 inline NormalContactLaw MakeDefaultKneeContactLaw() {
   NormalContactLaw law;
   law.kind = ContactLawKind::kElasticFoundation;
+  law.penalty = 1e12;  // Pa/m
   return law;
 }
 
