@@ -48,7 +48,7 @@ KneeConfiguration PredictConfiguration(const KneeConfiguration& before, const Kn
   KneeConfiguration q = last;
   q.flexion = flexion;
   const double last_step = last.flexion - before.flexion;
-  if (std::abs(last_step) < 1e-9) return q;
+  if (std::abs(last_step) < 1e-9) return q;  // rad: standing still, no step to scale by
   const double r = (flexion - last.flexion) / last_step;
   if (!(r > 0 && r <= kMaxPredictorRatio)) return q;
   q.phi += r * (last.phi - before.phi);
