@@ -30,12 +30,13 @@ const fs::path& Dir() {
   return dir;
 }
 
-// The first 70 samples of the knee bend (three checkpoints' worth), as a load file.
+// The first 100 samples of the knee bend (five checkpoints' worth), as a load file.
+constexpr int kShortSamples = 100;
 const fs::path& ShortLoads() {
   static const fs::path path = [] {
     LoadSeries loads = ReadLoadSeries(fs::path(KNEESIM_SOURCE_DIR) / "loads" / "knee_bend.csv", LoadReadOptions{});
-    loads.samples.resize(70);
-    const fs::path p = Dir() / "knee-bend-70.csv";
+    loads.samples.resize(kShortSamples);
+    const fs::path p = Dir() / "knee-bend-100.csv";
     WriteLoadSeriesCsv(loads, p);
     return p;
   }();
@@ -73,17 +74,31 @@ std::uintmax_t CheckpointSize(const fs::path& out) {
   return ec ? 0 : size;
 }
 
+// Sample rows written to the run's results.csv so far.
+int ResultRows(const fs::path& out) {
+  std::ifstream in(out / "results.csv");
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) rows += !line.empty() && line[0] >= '0' && line[0] <= '9';
+  return rows;
+}
+
 // Waits until the run's checkpoint is larger than `than` bytes (it grows with the
-// results it holds), waits `after` more, then kills the run with SIGKILL.
-void KillAfterCheckpoint(pid_t pid, const fs::path& out, std::uintmax_t than, std::chrono::milliseconds after) {
+// results it holds) and then until the run has written `rows_after` more result rows,
+// then kills it with SIGKILL. Waiting for rows, not for a time, keeps the kill inside
+// the run however fast the machine solves.
+void KillAfterCheckpoint(pid_t pid, const fs::path& out, std::uintmax_t than, int rows_after) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   int status = 0;
-  while (CheckpointSize(out) <= than && std::chrono::steady_clock::now() < deadline) {
-    // A run that ends (or fails) before the checkpoint leaves nothing to kill.
-    if (::waitpid(pid, &status, WNOHANG) == pid) FAIL("the run ended before its checkpoint, status " << status);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  std::this_thread::sleep_for(after);
+  auto wait_until = [&](const auto& done) {
+    while (!done() && std::chrono::steady_clock::now() < deadline) {
+      // A run that ends (or fails) first leaves nothing to kill.
+      if (::waitpid(pid, &status, WNOHANG) == pid) FAIL("the run ended before it could be killed, status " << status);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  };
+  wait_until([&] { return CheckpointSize(out) > than; });
+  const int rows = ResultRows(out);
+  wait_until([&] { return ResultRows(out) >= rows + rows_after; });
   ::kill(pid, SIGKILL);
   ::waitpid(pid, &status, 0);
   // Killed, not finished: otherwise the test would test nothing.
@@ -101,7 +116,7 @@ void CheckSameAsUninterrupted(const fs::path& out) {
     return ref;
   }();
   const std::string csv = test::ReadFileBytes(out / "results.csv");
-  CHECK(std::count(csv.begin(), csv.end(), '\n') == 71);  // header + 70 samples
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == kShortSamples + 1);  // header + samples
   CHECK(csv == test::ReadFileBytes(reference / "results.csv"));
   const nlohmann::json resumed = ReadSummary(out), uninterrupted = ReadSummary(reference);
   CHECK(resumed["complete"] == true);
@@ -114,7 +129,7 @@ void CheckSameAsUninterrupted(const fs::path& out) {
 
 TEST_CASE("A run killed just after a checkpoint resumes to the uninterrupted results", "[workflow][resume]") {
   const fs::path out = Dir() / "killed-at-checkpoint";
-  KillAfterCheckpoint(StartRun(out, false), out, 0, std::chrono::milliseconds(0));
+  KillAfterCheckpoint(StartRun(out, false), out, 0, 0);
   // The folder says it is incomplete; the killed run's rows may go past the checkpoint.
   CHECK(ReadSummary(out)["complete"] == false);
   REQUIRE(RunCli("run --quiet --loads \"" + ShortLoads().string() + "\" --out \"" + out.string() + "\" --resume") == 0);
@@ -126,10 +141,10 @@ TEST_CASE("A run killed between checkpoints, and its resumed run killed again, s
           "[workflow][resume]") {
   const fs::path out = Dir() / "killed-twice";
   // First kill: some samples after the first checkpoint (rows past it exist).
-  KillAfterCheckpoint(StartRun(out, false), out, 0, std::chrono::milliseconds(300));
+  KillAfterCheckpoint(StartRun(out, false), out, 0, 10);
   const std::uintmax_t first = CheckpointSize(out);
   // Second kill: the resumed run, after it has written a later checkpoint.
-  KillAfterCheckpoint(StartRun(out, true), out, first, std::chrono::milliseconds(100));
+  KillAfterCheckpoint(StartRun(out, true), out, first, 3);
   REQUIRE(CheckpointSize(out) > first);
   REQUIRE(RunCli("run --quiet --loads \"" + ShortLoads().string() + "\" --out \"" + out.string() + "\" --resume") == 0);
   const int resumed_from = ReadSummary(out)["resumed_from_sample"];
@@ -146,7 +161,7 @@ TEST_CASE("A run killed between checkpoints, and its resumed run killed again, s
 TEST_CASE("A checkpoint is not resumed by a run with other model parameters, and the folder is left as it was",
           "[workflow][resume][bad-input]") {
   const fs::path out = Dir() / "other-run";
-  KillAfterCheckpoint(StartRun(out, false), out, 0, std::chrono::milliseconds(0));
+  KillAfterCheckpoint(StartRun(out, false), out, 0, 0);
   const std::string summary = test::ReadFileBytes(out / "summary.json");
   std::string err;
   CHECK(RunCli("run --quiet --loads \"" + ShortLoads().string() + "\" --out \"" + out.string() +
