@@ -230,7 +230,7 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
   const auto start = std::chrono::steady_clock::now();
   const KneeParameters& p = model_.parameters();
   const KneeConfiguration q_last = state->q;
-  if (state->has_q_before) state->q = PredictConfiguration(state->q_before, q_last, load.flexion);
+  if (state->solved_samples >= 2) state->q = PredictConfiguration(state->q_before, q_last, load.flexion);
   state->q.flexion = load.flexion;
   if (!state->collaterals_calibrated) CalibrateCollaterals(load, state);
 
@@ -344,7 +344,6 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
     state->kinematic_reference_set = true;
   }
   state->q_before = q_last;
-  state->has_q_before = state->solved_samples > 0;
   ++state->solved_samples;
 
   result.split = split;

@@ -22,7 +22,7 @@ namespace detail {
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(KneeConfiguration) == 192, "KneeConfiguration changed: update Visit()");
 static_assert(sizeof(MeshContactState) == 448, "MeshContactState changed: update Visit()");
-static_assert(sizeof(KneeState) == 1488, "KneeState changed: update Visit()");
+static_assert(sizeof(KneeState) == 1472, "KneeState changed: update Visit()");
 static_assert(sizeof(ContactRegionSummary) == 88, "ContactRegionSummary changed: update Visit()");
 static_assert(sizeof(KneeForces) == 304, "KneeForces changed: update Visit()");
 static_assert(sizeof(LoadSplit) == 120, "LoadSplit changed: update Visit()");
@@ -135,7 +135,7 @@ void Visit(A& a, MeshContactState& s) {
 }
 template <class A>
 void Visit(A& a, KneeState& s) {
-  Visit(a, s.q), Visit(a, s.q_before), Visit(a, s.has_q_before), Visit(a, s.tibiofemoral), Visit(a, s.patellofemoral);
+  Visit(a, s.q), Visit(a, s.q_before), Visit(a, s.tibiofemoral), Visit(a, s.patellofemoral);
   Visit(a, s.mcl_reference_length), Visit(a, s.lcl_reference_length), Visit(a, s.collaterals_calibrated);
   Visit(a, s.f_collaterals_on_insert), Visit(a, s.pt_direction), Visit(a, s.solved_samples);
   Visit(a, s.R_FP_reference), Visit(a, s.p_FP_reference), Visit(a, s.kinematic_reference_set);

@@ -69,9 +69,8 @@ struct CycleRun {
   double deepest_quadriceps_penetration = 0.0;  // m, over the cycle
 };
 
-// Solves the activity's first `samples` samples (all if < 0).
 CycleRun RunCycle(const ImplantDescription& implant, const std::string& activity,
-                  const KneeParameters& parameters = KneeParameters{}, int samples = -1) {
+                  const KneeParameters& parameters = KneeParameters{}) {
   const std::filesystem::path root(KNEESIM_SOURCE_DIR);
   const LoadSeries loads = ReadLoadSeries(root / "loads" / (activity + ".csv"), LoadReadOptions{});
   const KneeModel model(implant, parameters);
@@ -82,7 +81,7 @@ CycleRun RunCycle(const ImplantDescription& implant, const std::string& activity
     run.results.push_back(r);
     run.deepest_quadriceps_penetration =
         std::max(run.deepest_quadriceps_penetration, CalcDeepestQuadricepsPenetration(model, r));
-  }, 0, samples);
+  });
   return run;
 }
 
@@ -199,24 +198,23 @@ TEST_CASE("Validation: knee bend on the Grand Challenge 6 implant against the pu
 // against the compliant one (elastic foundation, the default), whole knee bend.
 TEST_CASE("Validation: rigid against compliant polyethylene in the knee bend, against the published 4 %",
           "[validation][workflow][rigid]") {
-  constexpr int kSamples = 601;
   const ImplantDescription implant = ReadImplantDescription(std::filesystem::path(KNEESIM_SOURCE_DIR) / "meshes" /
                                                             "kneesim-uc-size4" / "implant.toml");
   KneeParameters rigid_parameters;
   rigid_parameters.contact.law.kind = ContactLawKind::kAugmentedLagrangian;
   REQUIRE(KneeParameters{}.contact.law.kind == ContactLawKind::kElasticFoundation);
-  const CycleRun compliant = RunCycle(implant, "knee_bend", KneeParameters{}, kSamples);
-  const CycleRun rigid = RunCycle(implant, "knee_bend", rigid_parameters, kSamples);
-  REQUIRE(compliant.results.size() == kSamples);
-  REQUIRE(rigid.results.size() == kSamples);  // every sample converged with the rigid law too
+  const CycleRun compliant = RunCycle(implant, "knee_bend");
+  const CycleRun rigid = RunCycle(implant, "knee_bend", rigid_parameters);
+  REQUIRE(compliant.results.size() == 601);
+  REQUIRE(rigid.results.size() == 601);  // every sample converged with the rigid law too
   double deepest = 0.0;
   for (const SampleResult& r : rigid.results) deepest = std::max(deepest, r.diagnostics.max_penetration);
   CHECK(deepest <= rigid_parameters.contact.law.penetration_tolerance);  // the rigid law's own claim
 
   std::printf("\nkneesim validation, rigid (augmented Lagrangian) against compliant (elastic foundation) "
-              "polyethylene, knee bend (%d samples), %s\n"
+              "polyethylene, knee bend (%zu samples), %s\n"
               "| quantity | rigid vs compliant | published (rigid vs elastoplastic) |\n|---|---|---|\n",
-              kSamples, implant.name.c_str());
+              rigid.results.size(), implant.name.c_str());
   const char* axes[3] = {"M_x", "M_y", "M_z"};
   for (int axis = 0; axis < 3; ++axis) {
     const double difference = CalcRelativeCurveDifference(rigid.results, compliant.results, axis);

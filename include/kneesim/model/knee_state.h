@@ -20,9 +20,8 @@ struct KneeConfiguration {
 struct KneeState {
   KneeConfiguration q;
   /// The configuration solved one sample before q (the start predictor's second
-  /// point), if has_q_before.
+  /// point), once two samples are solved.
   KneeConfiguration q_before;
-  bool has_q_before = false;
   MeshContactState tibiofemoral;
   MeshContactState patellofemoral;
   /// Collateral reference lengths, m, set from the first sample (model.md 4).
