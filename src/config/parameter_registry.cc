@@ -155,6 +155,9 @@ const Entry* FindEntry(const std::string& key) {
 // The shortest decimal text of external value `value` that converts back to the same
 // SI value (value * factor), so printed configurations read back exactly.
 std::string FormatReal(double value, double factor = 1.0) {
+  // -0 would print as "-0", which TOML reads as the integer 0: the printed text would
+  // not print back the same. No parameter gives the sign of zero a meaning.
+  if (value == 0.0) value = 0.0;
   char text[64];
   int precision = 1;
   for (; precision <= 17; ++precision) {

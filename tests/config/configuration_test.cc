@@ -37,6 +37,15 @@ TEST_CASE("configuration text and file give the same parameters", "[config][reli
   KneeParameters again;
   ApplyConfigurationText(FormatConfiguration(from_text), "printed.toml", &again);
   CHECK(FormatConfiguration(again) == FormatConfiguration(from_text));
+
+  // A negative zero (found by the configuration fuzzer) prints as 0 and reads back.
+  KneeParameters negative_zero;
+  ApplyConfigurationText("[patella]\nheight_offset_mm = -0.0\n", "memory.toml", &negative_zero);
+  const std::string printed = FormatConfiguration(negative_zero);
+  CHECK(printed.find("height_offset_mm = 0\n") != std::string::npos);
+  KneeParameters negative_zero_again;
+  ApplyConfigurationText(printed, "printed.toml", &negative_zero_again);
+  CHECK(FormatConfiguration(negative_zero_again) == printed);
 }
 
 TEST_CASE("configuration errors name the source, line, key and the value as written",
