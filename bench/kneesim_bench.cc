@@ -7,6 +7,7 @@
 //   ./build/kneesim_bench            contact evaluations and one knee-bend cycle
 //   ./build/kneesim_bench --contact  contact evaluations only
 //   ./build/kneesim_bench --cycle    the knee-bend cycles only
+//   ./build/kneesim_bench --dynamic  the knee-bend cycles only, in the dynamic mode
 //   ./build/kneesim_bench --sweep    the published 3 x 7 sweep (tendon stiffness x patella
 //                                    height, knee bend) with 1 and 2 workers
 //   ./build/kneesim_bench --mesh-convergence   the downward knee bend at 2, 1.4, 1, 0.7 mm
@@ -18,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "kneesim/implant/implant_description_io.h"
@@ -28,6 +30,7 @@
 #include "kneesim/loads/load_series_reader.h"
 #include "kneesim/math/rotation.h"
 #include "kneesim/model/knee_model.h"
+#include "kneesim/solvers/cycle_solver.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
 #include "kneesim/workflow/parameter_sweep.h"
 #include "kneesim/workflow/run_checkpoint.h"
@@ -176,17 +179,18 @@ void BenchAnalyticPairs() {
   }
 }
 
-void BenchCycle(const std::string& name, const ImplantDescription& implant, const LoadSeries& loads) {
-  const KneeModel model(implant, KneeParameters{});
-  const QuasiStaticCycleSolver solver(model);
+void BenchCycle(const std::string& name, const ImplantDescription& implant, const LoadSeries& loads,
+                const KneeParameters& parameters) {
+  const KneeModel model(implant, parameters);
+  const std::unique_ptr<CycleSolver> solver = MakeCycleSolver(model);
   RunCheckpoint checkpoint;
   KneeState& state = checkpoint.state;
-  state = solver.MakeInitialState();
+  state = solver->MakeInitialState();
   int samples = 0;
   long iterations = 0;
   const auto start = Clock::now();
   try {
-    solver.SolveCycle(loads, &state, [&](const SampleResult& r) {
+    solver->SolveCycle(loads, &state, [&](const SampleResult& r) {
       ++samples;
       iterations += r.diagnostics.newton_iterations;
       checkpoint.results.push_back(r);
@@ -197,9 +201,9 @@ void BenchCycle(const std::string& name, const ImplantDescription& implant, cons
   const double t = Seconds(start);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  std::printf("%-18s knee bend: %d/%zu samples in %.2f s = %.1f samples/s, %.1f Newton iterations per sample, "
+  std::printf("%-18s knee bend (%s): %d/%zu samples in %.2f s = %.1f samples/s, %.1f Newton iterations per sample, "
               "peak resident memory %.0f MB\n",
-              name.c_str(), samples, loads.samples.size(), t, samples / t, double(iterations) / std::max(1, samples),
+              name.c_str(), parameters.dynamics.enabled ? "dynamic" : "quasi-static", samples, loads.samples.size(), t, samples / t, double(iterations) / std::max(1, samples),
               usage.ru_maxrss / 1024.0);
   for (const auto& [pair, contact] : {std::pair<const char*, const MeshContactState*>{"tibio-femoral", &state.tibiofemoral},
                                       {"patello-femoral", &state.patellofemoral}}) {
@@ -291,7 +295,10 @@ int main(int argc, char** argv) {
   const bool contact_only = argc > 1 && std::strcmp(argv[1], "--contact") == 0;
   const bool sweep = argc > 1 && std::strcmp(argv[1], "--sweep") == 0;
   const bool mesh = argc > 1 && std::strcmp(argv[1], "--mesh-convergence") == 0;
-  const bool cycle_only = argc > 1 && std::strcmp(argv[1], "--cycle") == 0;
+  const bool dynamic = argc > 1 && std::strcmp(argv[1], "--dynamic") == 0;
+  const bool cycle_only = dynamic || (argc > 1 && std::strcmp(argv[1], "--cycle") == 0);
+  KneeParameters parameters;
+  parameters.dynamics.enabled = dynamic;
   const std::filesystem::path root(KNEESIM_SOURCE_DIR);
   const std::filesystem::path gc6 = std::filesystem::path(KNEESIM_SHARED_DIR) / "implants" / "gc6-dm";
   try {
@@ -313,8 +320,8 @@ int main(int argc, char** argv) {
       if (have_gc6) BenchContact("gc6-dm", LoadGc6DmImplant(gc6), loads);
     }
     if (contact_only) return 0;
-    BenchCycle("kneesim-uc-size4", uc, loads);
-    if (have_gc6) BenchCycle("gc6-dm", LoadGc6DmImplant(gc6), loads);
+    BenchCycle("kneesim-uc-size4", uc, loads, parameters);
+    if (have_gc6) BenchCycle("gc6-dm", LoadGc6DmImplant(gc6), loads, parameters);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kneesim_bench: %s\n", e.what());
     return 1;

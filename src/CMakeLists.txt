@@ -44,8 +44,11 @@ add_library(kneesim
   model/knee_model.cc
   model/load_split.cc
   model/knee_equilibrium.cc
+  model/knee_dynamics.cc
   # solvers: quasi-static and dynamic cycle solvers
+  solvers/cycle_solver.cc
   solvers/quasi_static_cycle.cc
+  solvers/dynamic_cycle.cc
   # output: results tables, summaries
   output/results_table.cc
   output/run_summary.cc

@@ -20,6 +20,7 @@ add_executable(kneesim_tests
   mechanics/rigid_body_test.cc
   mechanics/cable_wrap_test.cc
   model/knee_equilibrium_test.cc
+  model/knee_dynamics_test.cc
   solvers/quasi_static_cycle_test.cc
   geometry/mesh_io_test.cc
   geometry/mesh_validation_test.cc

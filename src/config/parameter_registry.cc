@@ -141,6 +141,31 @@ const std::vector<Entry>& Entries() {
                         "Pseudo-transient continuation: most iterations per solve."));
     v.push_back(Real("solver.initial_seating_mm", [](KneeParameters& p) { return &p.solver.initial_seating; },
                      kMillimetre, 0, true, 1, "First sample: initial overlap of the contacts (Newton needs contact stiffness)."));
+    {
+      Entry e;
+      e.info = {"dynamics.mode", ParameterType::kText,
+                "quasi-static: equilibrium at every sample (the published workflow); dynamic: the same model integrated in time with the implant components' inertia (SUNDIALS IDA), compliant contact laws only."};
+      e.set_text = [](KneeParameters& p, const std::string& value, const std::string& source) {
+        if (value != "quasi-static" && value != "dynamic")
+          throw InputError(source, "dynamics.mode", "unknown mode '" + value + "' (expected quasi-static or dynamic)");
+        p.dynamics.enabled = value == "dynamic";
+      };
+      e.get_text = [](const KneeParameters& p) { return std::string(p.dynamics.enabled ? "dynamic" : "quasi-static"); };
+      v.push_back(e);
+    }
+    v.push_back(Real("dynamics.femoral_component_inertia_kg_m2",
+                     [](KneeParameters& p) { return &p.dynamics.femoral_component_inertia; }, 1.0, 0, true, inf,
+                     "Dynamic mode: femoral component's moment of inertia about C (isotropic)."));
+    v.push_back(Real("dynamics.insert_mass_kg", [](KneeParameters& p) { return &p.dynamics.insert_mass; }, 1.0, 0,
+                     true, inf, "Dynamic mode: mass of the insert and tibial tray."));
+    v.push_back(Real("dynamics.patella_mass_kg", [](KneeParameters& p) { return &p.dynamics.patella_mass; }, 1.0, 0,
+                     true, inf, "Dynamic mode: mass of the resurfaced patella (centre of mass at its origin)."));
+    v.push_back(Real("dynamics.patella_inertia_kg_m2", [](KneeParameters& p) { return &p.dynamics.patella_inertia; },
+                     1.0, 0, true, inf, "Dynamic mode: patella's moment of inertia about its origin (isotropic)."));
+    v.push_back(Real("dynamics.damping_ratio", [](KneeParameters& p) { return &p.dynamics.damping_ratio; }, 1.0, 0,
+                     false, inf, "Dynamic mode: damping ratio of every mode of the linearised model (1: critical; the contact's kilohertz vibrations settle within a millisecond)."));
+    v.push_back(Real("dynamics.relative_tolerance", [](KneeParameters& p) { return &p.dynamics.relative_tolerance; },
+                     1.0, 0, true, 0.1, "Dynamic mode: IDA's relative error tolerance per step."));
     return v;
   }();
   return entries;

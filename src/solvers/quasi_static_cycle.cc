@@ -61,6 +61,57 @@ KneeConfiguration PredictConfiguration(const KneeConfiguration& before, const Kn
   return q;
 }
 
+SampleKinematics CalcSampleKinematics(const KneeModel& model, const KneeState& state) {
+  const KneeConfiguration& q = state.q;
+  SampleKinematics k;
+  k.femoral_ap = q.p_GI.y();
+  k.femoral_rotation = q.psi;
+  k.varus_valgus = q.phi;
+  k.R_GF = KneeModel::CalcFemurRotation(q.flexion, q.phi, q.psi);
+  k.R_FP = k.R_GF.transpose() * q.X_GP.linear();
+  k.p_FP = k.R_GF.transpose() * (q.X_GP.translation() - model.p_GC());
+  // Patellar anatomical frame: parallel to F at the first sample.
+  const RotationMatrix R_rel = k.R_FP * state.R_FP_reference.transpose();
+  const Vector3 angles = CalcIntrinsicXyz(R_rel);
+  k.patella_flexion = angles.x();
+  k.patella_spin = angles.y();
+  k.patella_tilt = angles.z();
+  k.patella_shift = (k.p_FP - state.p_FP_reference).x();
+  // Lowest point of each condyle in T (the insert frame): its AP position.
+  const TriangleMesh& femur_F = model.tibiofemoral_contact().master().mesh();
+  double lowest[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  double ap[2] = {0, 0};
+  for (const Vector3& v : femur_F.vertices) {
+    const Vector3 p_T = k.R_GF * v + model.p_GC() - q.p_GI;
+    const int side = p_T.x() < 0 ? 0 : 1;
+    if (p_T.z() < lowest[side]) {
+      lowest[side] = p_T.z();
+      ap[side] = p_T.y();
+    }
+  }
+  k.medial_lowest_point_ap = ap[0];
+  k.lateral_lowest_point_ap = ap[1];
+  return k;
+}
+
+void CommitSolvedSample(const KneeModel& model, const KneeForces& forces, const KneeConfiguration& q_last,
+                        KneeState* state) {
+  // Friction slip is measured from here on; the split lags by one sample.
+  model.tibiofemoral_contact().CommitConfiguration(&state->tibiofemoral);
+  model.patellofemoral_contact().CommitConfiguration(&state->patellofemoral);
+  state->f_collaterals_on_insert = forces.f_mcl_on_insert + forces.f_lcl_on_insert;
+  if (forces.f_patellar_tendon_on_insert.norm() > 0)
+    state->pt_direction = forces.f_patellar_tendon_on_insert.normalized();
+  if (!state->kinematic_reference_set) {
+    const RotationMatrix R_GF = KneeModel::CalcFemurRotation(state->q.flexion, state->q.phi, state->q.psi);
+    state->R_FP_reference = R_GF.transpose() * state->q.X_GP.linear();
+    state->p_FP_reference = R_GF.transpose() * (state->q.X_GP.translation() - model.p_GC());
+    state->kinematic_reference_set = true;
+  }
+  state->q_before = q_last;
+  ++state->solved_samples;
+}
+
 QuasiStaticCycleSolver::QuasiStaticCycleSolver(const KneeModel& model)
     : model_(model), newton_(std::make_unique<NewtonSolver>(KneeEquilibrium::kSize)) {}
 
@@ -132,39 +183,6 @@ void QuasiStaticCycleSolver::CalibrateCollaterals(const LoadSample& load, KneeSt
   for (const TissueLine& line : model_.patellar_tendon_lines())
     direction += state->q.X_GP * line.p_B - (state->q.p_GI + line.p_A);
   state->pt_direction = direction.normalized();
-}
-
-SampleKinematics QuasiStaticCycleSolver::CalcKinematics(const KneeState& state) const {
-  const KneeConfiguration& q = state.q;
-  SampleKinematics k;
-  k.femoral_ap = q.p_GI.y();
-  k.femoral_rotation = q.psi;
-  k.varus_valgus = q.phi;
-  k.R_GF = KneeModel::CalcFemurRotation(q.flexion, q.phi, q.psi);
-  k.R_FP = k.R_GF.transpose() * q.X_GP.linear();
-  k.p_FP = k.R_GF.transpose() * (q.X_GP.translation() - model_.p_GC());
-  // Patellar anatomical frame: parallel to F at the first sample.
-  const RotationMatrix R_rel = k.R_FP * state.R_FP_reference.transpose();
-  const Vector3 angles = CalcIntrinsicXyz(R_rel);
-  k.patella_flexion = angles.x();
-  k.patella_spin = angles.y();
-  k.patella_tilt = angles.z();
-  k.patella_shift = (k.p_FP - state.p_FP_reference).x();
-  // Lowest point of each condyle in T (the insert frame): its AP position.
-  const TriangleMesh& femur_F = model_.tibiofemoral_contact().master().mesh();
-  double lowest[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  double ap[2] = {0, 0};
-  for (const Vector3& v : femur_F.vertices) {
-    const Vector3 p_T = k.R_GF * v + model_.p_GC() - q.p_GI;
-    const int side = p_T.x() < 0 ? 0 : 1;
-    if (p_T.z() < lowest[side]) {
-      lowest[side] = p_T.z();
-      ap[side] = p_T.y();
-    }
-  }
-  k.medial_lowest_point_ap = ap[0];
-  k.lateral_lowest_point_ap = ap[1];
-  return k;
 }
 
 namespace {
@@ -331,25 +349,12 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
                           p.split.ground_reaction, p.patellar_tendon.minimum_tension);
   }
 
-  // Commit: friction slip is measured from here on; the split lags by one sample.
-  model_.tibiofemoral_contact().CommitConfiguration(&state->tibiofemoral);
-  model_.patellofemoral_contact().CommitConfiguration(&state->patellofemoral);
-  state->f_collaterals_on_insert = forces.f_mcl_on_insert + forces.f_lcl_on_insert;
-  if (forces.f_patellar_tendon_on_insert.norm() > 0)
-    state->pt_direction = forces.f_patellar_tendon_on_insert.normalized();
-  if (!state->kinematic_reference_set) {
-    const RotationMatrix R_GF = KneeModel::CalcFemurRotation(state->q.flexion, state->q.phi, state->q.psi);
-    state->R_FP_reference = R_GF.transpose() * state->q.X_GP.linear();
-    state->p_FP_reference = R_GF.transpose() * (state->q.X_GP.translation() - model_.p_GC());
-    state->kinematic_reference_set = true;
-  }
-  state->q_before = q_last;
-  ++state->solved_samples;
+  CommitSolvedSample(model_, forces, q_last, state);
 
   result.split = split;
   result.forces = forces;
   result.q = state->q;
-  result.kinematics = CalcKinematics(*state);
+  result.kinematics = CalcSampleKinematics(model_, *state);
   diag.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

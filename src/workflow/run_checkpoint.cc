@@ -22,7 +22,8 @@ namespace detail {
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(KneeConfiguration) == 192, "KneeConfiguration changed: update Visit()");
 static_assert(sizeof(MeshContactState) == 448, "MeshContactState changed: update Visit()");
-static_assert(sizeof(KneeState) == 1472, "KneeState changed: update Visit()");
+static_assert(sizeof(KneeVelocity) == 88, "KneeVelocity changed: update Visit()");
+static_assert(sizeof(KneeState) == 1568, "KneeState changed: update Visit()");
 static_assert(sizeof(ContactRegionSummary) == 88, "ContactRegionSummary changed: update Visit()");
 static_assert(sizeof(KneeForces) == 304, "KneeForces changed: update Visit()");
 static_assert(sizeof(LoadSplit) == 120, "LoadSplit changed: update Visit()");
@@ -134,8 +135,12 @@ void Visit(A& a, MeshContactState& s) {
   Visit(a, s.counters);
 }
 template <class A>
+void Visit(A& a, KneeVelocity& v) {
+  Visit(a, v.psi_rate), Visit(a, v.phi_rate), Visit(a, v.v_GI), Visit(a, v.v_GP), Visit(a, v.w_GP);
+}
+template <class A>
 void Visit(A& a, KneeState& s) {
-  Visit(a, s.q), Visit(a, s.q_before), Visit(a, s.tibiofemoral), Visit(a, s.patellofemoral);
+  Visit(a, s.q), Visit(a, s.velocity), Visit(a, s.q_before), Visit(a, s.tibiofemoral), Visit(a, s.patellofemoral);
   Visit(a, s.mcl_reference_length), Visit(a, s.lcl_reference_length), Visit(a, s.collaterals_calibrated);
   Visit(a, s.f_collaterals_on_insert), Visit(a, s.pt_direction), Visit(a, s.solved_samples);
   Visit(a, s.R_FP_reference), Visit(a, s.p_FP_reference), Visit(a, s.kinematic_reference_set);
@@ -169,6 +174,7 @@ template <class A>
 void Visit(A& a, SolverDiagnostics& d) {
   Visit(a, d.newton_iterations), Visit(a, d.multiplier_updates), Visit(a, d.split_iterations);
   Visit(a, d.residual), Visit(a, d.max_penetration), Visit(a, d.wall_time), Visit(a, d.substeps);
+  Visit(a, d.shooting_passes);
 }
 template <class A>
 void Visit(A& a, SampleResult& r) {
@@ -184,7 +190,7 @@ void Visit(A& a, RunCheckpoint& c) {
 // Header: magic, format version, then the sizes of the number types (a checkpoint
 // from another kind of machine is refused rather than misread).
 constexpr char kMagic[8] = {'K', 'N', 'S', 'M', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kFormatVersion = 3;  // 2: the quadriceps wrap force; 3: the start predictor
+constexpr std::uint32_t kFormatVersion = 4;  // 2: the quadriceps wrap force; 3: the start predictor; 4: velocities
 constexpr std::uint8_t kTypeSizes[4] = {sizeof(double), sizeof(int), sizeof(std::size_t), sizeof(void*)};
 
 }  // namespace detail

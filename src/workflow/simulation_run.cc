@@ -13,7 +13,7 @@
 #include "kneesim/model/knee_model.h"
 #include "kneesim/output/knee_vtk_writer.h"
 #include "kneesim/output/results_table.h"
-#include "kneesim/solvers/quasi_static_cycle.h"
+#include "kneesim/solvers/cycle_solver.h"
 #include "kneesim/workflow/run_checkpoint.h"
 
 namespace kneesim {
@@ -67,7 +67,7 @@ RunOutcome RunSimulation(const RunRequest& request) {
   if (error) throw InputError(request.output_dir.string(), "", "cannot create the results folder: " + error.message());
 
   const KneeModel model(request.implant, request.parameters);
-  const QuasiStaticCycleSolver solver(model);
+  const std::unique_ptr<CycleSolver> solver = MakeCycleSolver(model);
   // A resumed run checks its checkpoint before it touches any file of the folder.
   const std::filesystem::path checkpoint_path = request.output_dir / "checkpoint.bin";
   RunCheckpoint checkpoint;
@@ -85,7 +85,7 @@ RunOutcome RunSimulation(const RunRequest& request) {
     checkpoint = std::move(saved);
   } else {
     std::filesystem::remove(checkpoint_path, error);  // a stale one from an earlier run
-    checkpoint.state = solver.MakeInitialState();
+    checkpoint.state = solver->MakeInitialState();
   }
 
   nlohmann::json summary_json;
@@ -116,7 +116,7 @@ RunOutcome RunSimulation(const RunRequest& request) {
   if (request.vtk_every_samples > 0)
     vtk = std::make_unique<KneeVtkWriter>(model, request.output_dir / "vtk", request.vtk_every_samples);
   try {
-    solver.SolveCycle(
+    solver->SolveCycle(
         request.loads, &state,
         [&](const SampleResult& result) {
           writer.Append(result);

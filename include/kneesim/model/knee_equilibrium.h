@@ -61,6 +61,10 @@ class KneeEquilibrium : public NonlinearSystem {
   bool CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F) override;
   bool CalcJacobian(const Eigen::VectorXd& u, Eigen::MatrixXd* J) override;
 
+  /// Replaces the split (the dynamic mode moves it through a sample interval).
+  void SetSplit(const LoadSplit& split) { split_ = split; }
+  const LoadSplit& split() const { return split_; }
+
   /// Unknowns of the state's current configuration (v = 0).
   Eigen::VectorXd GetUnknowns() const;
   /// Writes u into the state's configuration and makes it the new base (v = 0).

@@ -100,6 +100,24 @@ struct SolverParameters {
   double initial_seating = 2e-5;
 };
 
+/// The dynamic mode (model.md section 6): the same model integrated in time with the
+/// implant components' inertia (DynamicCycleSolver) instead of solved for equilibrium
+/// at every sample. The masses are of the implant parts the model moves: the measured
+/// tibial loads already contain the dynamics of the limb segments.
+struct DynamicsParameters {
+  bool enabled = false;  ///< false: quasi-static (the default), true: dynamic
+  /// Femoral component about C, isotropic, kg m^2 (about 0.4 kg at 2-3 cm from C).
+  double femoral_component_inertia = 4e-4;
+  double insert_mass = 0.2;  ///< insert and tibial tray, kg
+  double patella_mass = 0.04;  ///< resurfaced patella with its button, kg
+  /// Patella about its origin, isotropic, kg m^2 (a 40 g body of about 2 cm radius).
+  double patella_inertia = 6e-6;
+  /// Damping ratio of every mode of the linearised model (KneeDynamics), dimensionless.
+  double damping_ratio = 0.2;
+  /// IDA's relative error tolerance per step.
+  double relative_tolerance = 1e-4;
+};
+
 struct KneeParameters {
   PatellarTendonParameters patellar_tendon;
   QuadricepsParameters quadriceps;
@@ -108,6 +126,7 @@ struct KneeParameters {
   ContactParameters contact;
   PatellaParameters patella;
   SolverParameters solver;
+  DynamicsParameters dynamics;
 };
 
 }  // namespace kneesim

@@ -17,8 +17,18 @@ struct KneeConfiguration {
   double quadriceps_tension = 0.0;  ///< total quadriceps force, N, unknown
 };
 
+/// Velocities of the free coordinates (dynamic mode; zero in the quasi-static mode), G.
+struct KneeVelocity {
+  double psi_rate = 0.0;  ///< rad/s
+  double phi_rate = 0.0;  ///< rad/s
+  Vector3 v_GI = Vector3::Zero();  ///< insert, m/s
+  Vector3 v_GP = Vector3::Zero();  ///< patella origin, m/s
+  Vector3 w_GP = Vector3::Zero();  ///< patella angular velocity, rad/s
+};
+
 struct KneeState {
   KneeConfiguration q;
+  KneeVelocity velocity;  ///< at q
   /// The configuration solved one sample before q (the start predictor's second
   /// point), once two samples are solved.
   KneeConfiguration q_before;

@@ -12,6 +12,7 @@
 #include "kneesim/model/knee_model.h"
 #include "kneesim/model/knee_state.h"
 #include "kneesim/numerics/newton_solver.h"
+#include "kneesim/solvers/cycle_solver.h"
 #include "kneesim/solvers/sample_result.h"
 
 namespace kneesim {
@@ -27,14 +28,24 @@ namespace kneesim {
 KneeConfiguration PredictConfiguration(const KneeConfiguration& before, const KneeConfiguration& last,
                                        double flexion);
 
-class QuasiStaticCycleSolver {
+/// Ends a solved sample (both cycle solvers): commits the friction history (slip is
+/// measured from here on), takes the split's lagged quantities from `forces`, sets the
+/// patellar kinematic reference at the first sample, keeps `q_last` (the
+/// configuration solved before) for the start predictor and counts the sample.
+void CommitSolvedSample(const KneeModel& model, const KneeForces& forces, const KneeConfiguration& q_last,
+                        KneeState* state);
+
+/// The reported kinematics (model.md section 7) of the state's configuration.
+SampleKinematics CalcSampleKinematics(const KneeModel& model, const KneeState& state);
+
+class QuasiStaticCycleSolver : public CycleSolver {
  public:
   explicit QuasiStaticCycleSolver(const KneeModel& model);
 
   /// The state at the reference pose (full extension, patella at its reference),
   /// ready for the first sample. The friction history starts there: the implant is
   /// at rest in the reference pose, so static friction acts from the first sample.
-  KneeState MakeInitialState() const;
+  KneeState MakeInitialState() const override;
 
   /// Solves one sample in place. Throws NumericalError naming the sample, the
   /// flexion angle, the residual and what was tried, if it does not converge.
@@ -47,7 +58,7 @@ class QuasiStaticCycleSolver {
   /// that does not converge from the previous one is retried in 2, 4 and 8 substeps.
   void SolveCycle(const LoadSeries& loads, KneeState* state,
                   const std::function<void(const SampleResult&)>& on_sample, int first = 0,
-                  int last = -1) const;
+                  int last = -1) const override;
 
  private:
   void ApproachFirstSample(const LoadSample& first, KneeState* state) const;
@@ -55,7 +66,6 @@ class QuasiStaticCycleSolver {
                                        bool has_moments, KneeState* state) const;
   void CalibrateCollaterals(const LoadSample& load, KneeState* state) const;
   void SeatBodies(const LoadSplit& split, KneeState* state) const;
-  SampleKinematics CalcKinematics(const KneeState& state) const;
 
   const KneeModel& model_;
   std::unique_ptr<NewtonSolver> newton_;

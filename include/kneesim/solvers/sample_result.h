@@ -35,6 +35,7 @@ struct SolverDiagnostics {
   double max_penetration = 0.0;  ///< m, both contact pairs
   double wall_time = 0.0;        ///< s
   int substeps = 1;              ///< 1, or the substeps from the previous sample it needed
+  int shooting_passes = 0;       ///< dynamic mode: integrations of the interval (1 + corrections)
 };
 
 struct SampleResult {

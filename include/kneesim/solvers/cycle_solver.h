@@ -1,0 +1,36 @@
+#pragma once
+// What the workflow asks of a cycle solver, quasi-static or dynamic: a start state,
+// and the samples of a load series solved in order, each handed on as soon as it is
+// solved.
+
+#include <functional>
+#include <memory>
+
+#include "kneesim/loads/load_series.h"
+#include "kneesim/model/knee_model.h"
+#include "kneesim/model/knee_state.h"
+#include "kneesim/solvers/sample_result.h"
+
+namespace kneesim {
+
+class CycleSolver {
+ public:
+  virtual ~CycleSolver() = default;
+
+  /// The state at the reference pose, ready for the first sample.
+  virtual KneeState MakeInitialState() const = 0;
+
+  /// Solves the samples [first, last) of `loads` (last < 0: to the end) from `state`
+  /// and hands each result to `on_sample`. Throws NumericalError naming the sample
+  /// that failed; `state` is then that of the last solved sample.
+  virtual void SolveCycle(const LoadSeries& loads, KneeState* state,
+                          const std::function<void(const SampleResult&)>& on_sample, int first = 0,
+                          int last = -1) const = 0;
+};
+
+/// The solver the model's parameters ask for (dynamics.mode): QuasiStaticCycleSolver
+/// or DynamicCycleSolver. Throws InputError for a combination the dynamic mode does not
+/// support.
+std::unique_ptr<CycleSolver> MakeCycleSolver(const KneeModel& model);
+
+}  // namespace kneesim

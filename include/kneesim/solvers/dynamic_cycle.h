@@ -1,0 +1,53 @@
+#pragma once
+// The dynamic cycle solver (model.md section 6): the quasi-static model integrated in
+// time with the implant components' inertia (KneeDynamics, SUNDIALS IDA).
+//
+// The knee starts at rest in the quasi-static equilibrium of the first sample. Each
+// following sample interval is integrated from the last state (positions and
+// velocities), with the flexion, tibial load and quadriceps tension linear through it
+// and the split's lagged quantities those of the interval's start, as the
+// quasi-static solver takes them. The quadriceps tension at the interval's end is the
+// unknown of a one-dimensional shooting: it is corrected (Newton, with the static
+// condensation of the equilibrium's Jacobian as the slope) and the interval
+// integrated again until the patellar tendon carries the split's target at the end,
+// within the solver's force tolerance. The friction history is committed at every
+// sample, as in the quasi-static mode: within an interval the regularised stick
+// acts from the last sample's contact.
+//
+// Only the compliant contact laws: the augmented Lagrangian's multiplier updates
+// between re-solves of a sample have no counterpart in a time integration.
+
+#include <memory>
+
+#include "kneesim/numerics/implicit_integrator.h"
+#include "kneesim/solvers/cycle_solver.h"
+#include "kneesim/solvers/quasi_static_cycle.h"
+
+namespace kneesim {
+
+class DynamicCycleSolver : public CycleSolver {
+ public:
+  /// Throws InputError (key contact.law) for the augmented-Lagrangian law.
+  explicit DynamicCycleSolver(const KneeModel& model);
+
+  /// The quasi-static solver's start state, at rest.
+  KneeState MakeInitialState() const override;
+
+  /// The first sample is solved quasi-statically (the knee at rest), every other one
+  /// by integrating from the one before. Throws NumericalError naming the sample when
+  /// IDA or the shooting fails; `state` is then the last solved sample's.
+  void SolveCycle(const LoadSeries& loads, KneeState* state,
+                  const std::function<void(const SampleResult&)>& on_sample, int first = 0,
+                  int last = -1) const override;
+
+  /// Integrates from sample `previous` (the state) to `load`, in place.
+  SampleResult SolveSample(int index, const LoadSample& previous, const LoadSample& load, bool has_moments,
+                           KneeState* state) const;
+
+ private:
+  const KneeModel& model_;
+  QuasiStaticCycleSolver quasi_static_;
+  std::unique_ptr<ImplicitIntegrator> integrator_;
+};
+
+}  // namespace kneesim

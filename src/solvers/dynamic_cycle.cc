@@ -1,0 +1,159 @@
+#include "kneesim/solvers/dynamic_cycle.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "kneesim/common/error.h"
+#include "kneesim/common/units.h"
+#include "kneesim/model/knee_dynamics.h"
+
+namespace kneesim {
+namespace {
+
+// Shooting passes per sample: the tendon's response to the quadriceps tension is
+// nearly linear, so two passes (a guess and one correction) are the rule.
+constexpr int kMaxShootingPasses = 8;
+// IDA's absolute tolerances: positions the relative tolerance of 1 mm (1 nm, and
+// 1 nrad, at 1e-6), far below the contact's penetrations of tens of micrometres;
+// velocities 1 mm/s, since only the positions at the samples are reported.
+constexpr double kPositionScale = 1e-3;  // m
+constexpr double kVelocityTolerance = 1e-3;  // m/s, rad/s
+
+ImplicitIntegratorOptions MakeIntegratorOptions(const KneeParameters& p) {
+  ImplicitIntegratorOptions options;
+  options.relative_tolerance = p.dynamics.relative_tolerance;
+  options.position_absolute_tolerance = p.dynamics.relative_tolerance * kPositionScale;
+  options.velocity_absolute_tolerance = kVelocityTolerance;
+  // A-stable BDF: the contact's stiff modes are lightly damped (the model has no damping).
+  options.max_order = 2;
+  return options;
+}
+
+std::string DescribeSample(int index, const LoadSample& load) {
+  std::ostringstream s;
+  s << "sample " << index << " (time " << load.time << " s, flexion " << load.flexion / units::kDegree << " deg)";
+  return s.str();
+}
+
+}  // namespace
+
+DynamicCycleSolver::DynamicCycleSolver(const KneeModel& model)
+    : model_(model),
+      quasi_static_(model),
+      integrator_(std::make_unique<ImplicitIntegrator>(KneeDynamics::kSize, MakeIntegratorOptions(model.parameters()))) {
+  if (model.parameters().contact.law.kind == ContactLawKind::kAugmentedLagrangian)
+    throw InputError("dynamics.mode", "contact.law",
+                     "the dynamic mode needs a compliant contact law (elastic-foundation or bilinear), not "
+                     "augmented-lagrangian: its multiplier updates have no counterpart in a time integration");
+}
+
+KneeState DynamicCycleSolver::MakeInitialState() const { return quasi_static_.MakeInitialState(); }
+
+void DynamicCycleSolver::SolveCycle(const LoadSeries& loads, KneeState* state,
+                                    const std::function<void(const SampleResult&)>& on_sample, int first,
+                                    int last) const {
+  if (last < 0) last = int(loads.samples.size());
+  for (int i = first; i < last; ++i) {
+    if (state->solved_samples == 0 || i == 0) {
+      // At rest in equilibrium: the quasi-static solve (with its approach to a flexed start).
+      quasi_static_.SolveCycle(loads, state, on_sample, i, i + 1);
+      state->velocity = KneeVelocity{};
+      continue;
+    }
+    on_sample(SolveSample(i, loads.samples[i - 1], loads.samples[i], loads.has_moments, state));
+  }
+}
+
+SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previous, const LoadSample& load,
+                                             bool has_moments, KneeState* state) const {
+  const auto start = std::chrono::steady_clock::now();
+  const KneeParameters& p = model_.parameters();
+  if (!(load.time > previous.time)) {
+    std::ostringstream s;
+    s << DescribeSample(index, load) << ": the dynamic mode needs increasing times, the sample before is at "
+      << previous.time << " s";
+    throw NumericalError(s.str());
+  }
+  const KneeState start_state = *state;
+  const KneeConfiguration& q_last = start_state.q;
+
+  KneeInterval interval;
+  interval.t0 = previous.time;
+  interval.t1 = load.time;
+  interval.flexion0 = q_last.flexion;
+  interval.flexion1 = load.flexion;
+  // The split's lagged quantities are the interval start's, at both ends.
+  interval.split0 = CalcLoadSplit(previous.f_B_T, state->f_collaterals_on_insert, state->pt_direction,
+                                  p.split.ground_reaction, p.patellar_tendon.minimum_tension);
+  interval.split1 = CalcLoadSplit(load.f_B_T, state->f_collaterals_on_insert, state->pt_direction,
+                                  p.split.ground_reaction, p.patellar_tendon.minimum_tension);
+  interval.quadriceps_tension0 = q_last.quadriceps_tension;
+  double tension1 = q_last.quadriceps_tension;
+  if (state->solved_samples >= 2) tension1 += q_last.quadriceps_tension - start_state.q_before.quadriceps_tension;
+
+  SampleResult result;
+  result.sample = index;
+  result.time = load.time;
+  result.flexion = load.flexion;
+  result.f_B = load.f_B_T;
+  result.m_B = load.m_B_T;
+  result.has_measured_moments = has_moments;
+  SolverDiagnostics& diag = result.diagnostics;
+
+  Eigen::VectorXd F;
+  double tendon_error = 0.0;
+  for (int pass = 0;; ++pass) {
+    if (pass > 0) *state = start_state;
+    interval.quadriceps_tension1 = tension1;
+    KneeDynamics dynamics(model_, state, interval);
+    IntegratorReport report =
+        integrator_->Initialize(dynamics, interval.t0, dynamics.GetCoordinates(), dynamics.GetVelocities());
+    if (report.success) report = integrator_->Advance(interval.t1);
+    diag.newton_iterations += int(report.nonlinear_iterations);
+    ++diag.shooting_passes;
+    if (!report.success) {
+      *state = start_state;
+      std::ostringstream s;
+      s << DescribeSample(index, load) << ": the time integration failed at " << report.t_reached
+        << " s: " << report.message << " (shooting pass " << pass << ", quadriceps " << tension1 << " N)";
+      throw NumericalError(s.str());
+    }
+    dynamics.SetEndState(integrator_->positions(), integrator_->velocities());
+    double slope = 0.0;
+    dynamics.CalcEndResidual(&F, &slope);
+    tendon_error = F(KneeEquilibrium::kQuadriceps);
+    if (std::abs(tendon_error) <= p.solver.force_tolerance) break;
+    if (pass + 1 >= kMaxShootingPasses || !(slope > 0) || !std::isfinite(slope)) {
+      *state = start_state;
+      std::ostringstream s;
+      s << DescribeSample(index, load) << ": the patellar tendon carries " << tendon_error
+        << " N more than the split's target " << interval.split1.tendon_tension_target << " N after "
+        << pass + 1 << " shooting passes (quadriceps " << tension1 << " N, slope " << slope
+        << " N/N; tolerance " << p.solver.force_tolerance << " N)";
+      throw NumericalError(s.str());
+    }
+    tension1 -= tendon_error / slope;
+  }
+
+  // How far the dynamic state is from static equilibrium, in the quasi-static
+  // solver's tolerance units: the inertial forces M y''.
+  Eigen::VectorXd u_scale, f_scale;
+  KneeEquilibrium equilibrium(model_, state, interval.split1);
+  equilibrium.CalcScales(&u_scale, &f_scale);
+  diag.residual = (f_scale.array() * F.array()).abs().maxCoeff();
+  const KneeForces forces = equilibrium.CalcForces();
+  diag.max_penetration = std::max(model_.tibiofemoral_contact().CalcMaxPenetration(state->tibiofemoral),
+                                  model_.patellofemoral_contact().CalcMaxPenetration(state->patellofemoral));
+  CommitSolvedSample(model_, forces, q_last, state);
+
+  result.split = interval.split1;
+  result.forces = forces;
+  result.q = state->q;
+  result.kinematics = CalcSampleKinematics(model_, *state);
+  diag.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace kneesim
