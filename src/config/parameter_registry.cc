@@ -49,6 +49,24 @@ Entry Integer(std::string key, std::function<int*(KneeParameters&)> field, int m
   return e;
 }
 
+// A text parameter with two values, `if_true` and `if_false`, held in a bool field;
+// `noun` names the parameter in the error message.
+Entry Choice(std::string key, std::string noun, std::string if_true, std::string if_false,
+             std::function<bool*(KneeParameters&)> field, std::string doc) {
+  Entry e;
+  e.info = {key, ParameterType::kText, std::move(doc)};
+  e.set_text = [=](KneeParameters& p, const std::string& value, const std::string& source) {
+    if (value != if_true && value != if_false)
+      throw InputError(source, key, "unknown " + noun + " '" + value + "' (expected " + if_true + " or " + if_false + ")");
+    *field(p) = value == if_true;
+  };
+  e.get_text = [=](const KneeParameters& p) {
+    KneeParameters copy = p;  // the field accessor is for writing
+    return *field(copy) ? if_true : if_false;
+  };
+  return e;
+}
+
 const std::vector<Entry>& Entries() {
   static const std::vector<Entry> entries = [] {
     std::vector<Entry> v;
@@ -63,18 +81,9 @@ const std::vector<Entry>& Entries() {
                      "Least tension the tendon carries (a patella with no tendon force is indeterminate); the excess over the split goes into F^r_z and is reported."));
     v.push_back(Integer("quadriceps.lines", [](KneeParameters& p) { return &p.quadriceps.lines; }, 1, 16,
                         "Lines of action of the quadriceps tendon, equal shares of its force."));
-    {
-      Entry e;
-      e.info = {"quadriceps.wrap", ParameterType::kText,
-                "trochlea: the quadriceps lines wrap over a cylinder about the flexion axis resting on the trochlea under each line; none: straight lines to their origins (they pass through the femur from about 70 deg of flexion)."};
-      e.set_text = [](KneeParameters& p, const std::string& value, const std::string& source) {
-        if (value != "trochlea" && value != "none")
-          throw InputError(source, "quadriceps.wrap", "unknown wrap '" + value + "' (expected trochlea or none)");
-        p.quadriceps.wrap_over_trochlea = value == "trochlea";
-      };
-      e.get_text = [](const KneeParameters& p) { return std::string(p.quadriceps.wrap_over_trochlea ? "trochlea" : "none"); };
-      v.push_back(e);
-    }
+    v.push_back(Choice("quadriceps.wrap", "wrap", "trochlea", "none",
+                       [](KneeParameters& p) { return &p.quadriceps.wrap_over_trochlea; },
+                       "trochlea: the quadriceps lines wrap over a cylinder about the flexion axis resting on the trochlea under each line; none: straight lines to their origins (they pass through the femur from about 70 deg of flexion)."));
     v.push_back(Real("quadriceps.wrap_clearance_mm", [](KneeParameters& p) { return &p.quadriceps.wrap_clearance; },
                      kMillimetre, 0, false, 20,
                      "Added to the radius of the quadriceps wrap (e.g. the tendon's half-thickness); 0 rests the line of action on the trochlea."));
@@ -141,18 +150,9 @@ const std::vector<Entry>& Entries() {
                         "Pseudo-transient continuation: most iterations per solve."));
     v.push_back(Real("solver.initial_seating_mm", [](KneeParameters& p) { return &p.solver.initial_seating; },
                      kMillimetre, 0, true, 1, "First sample: initial overlap of the contacts (Newton needs contact stiffness)."));
-    {
-      Entry e;
-      e.info = {"dynamics.mode", ParameterType::kText,
-                "quasi-static: equilibrium at every sample (the published workflow); dynamic: the same model integrated in time with the implant components' inertia (SUNDIALS IDA), compliant contact laws only."};
-      e.set_text = [](KneeParameters& p, const std::string& value, const std::string& source) {
-        if (value != "quasi-static" && value != "dynamic")
-          throw InputError(source, "dynamics.mode", "unknown mode '" + value + "' (expected quasi-static or dynamic)");
-        p.dynamics.enabled = value == "dynamic";
-      };
-      e.get_text = [](const KneeParameters& p) { return std::string(p.dynamics.enabled ? "dynamic" : "quasi-static"); };
-      v.push_back(e);
-    }
+    v.push_back(Choice("dynamics.mode", "mode", "dynamic", "quasi-static",
+                       [](KneeParameters& p) { return &p.dynamics.enabled; },
+                       "quasi-static: equilibrium at every sample (the published workflow); dynamic: the same model integrated in time with the implant components' inertia (SUNDIALS IDA), compliant contact laws only."));
     v.push_back(Real("dynamics.femoral_component_inertia_kg_m2",
                      [](KneeParameters& p) { return &p.dynamics.femoral_component_inertia; }, 1.0, 0, true, inf,
                      "Dynamic mode: femoral component's moment of inertia about C (isotropic)."));

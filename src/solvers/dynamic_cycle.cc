@@ -93,13 +93,7 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
   double tension1 = q_last.quadriceps_tension;
   if (state->solved_samples >= 2) tension1 += q_last.quadriceps_tension - start_state.q_before.quadriceps_tension;
 
-  SampleResult result;
-  result.sample = index;
-  result.time = load.time;
-  result.flexion = load.flexion;
-  result.f_B = load.f_B_T;
-  result.m_B = load.m_B_T;
-  result.has_measured_moments = has_moments;
+  SampleResult result = MakeSampleResult(index, load, has_moments);
   SolverDiagnostics& diag = result.diagnostics;
 
   Eigen::VectorXd F;

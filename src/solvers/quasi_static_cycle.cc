@@ -94,6 +94,17 @@ SampleKinematics CalcSampleKinematics(const KneeModel& model, const KneeState& s
   return k;
 }
 
+SampleResult MakeSampleResult(int index, const LoadSample& load, bool has_moments) {
+  SampleResult result;
+  result.sample = index;
+  result.time = load.time;
+  result.flexion = load.flexion;
+  result.f_B = load.f_B_T;
+  result.m_B = load.m_B_T;
+  result.has_measured_moments = has_moments;
+  return result;
+}
+
 void CommitSolvedSample(const KneeModel& model, const KneeForces& forces, const KneeConfiguration& q_last,
                         KneeState* state) {
   // Friction slip is measured from here on; the split lags by one sample.
@@ -252,13 +263,7 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
   state->q.flexion = load.flexion;
   if (!state->collaterals_calibrated) CalibrateCollaterals(load, state);
 
-  SampleResult result;
-  result.sample = index;
-  result.time = load.time;
-  result.flexion = load.flexion;
-  result.f_B = load.f_B_T;
-  result.m_B = load.m_B_T;
-  result.has_measured_moments = has_moments;
+  SampleResult result = MakeSampleResult(index, load, has_moments);
 
   LoadSplit split = CalcLoadSplit(load.f_B_T, state->f_collaterals_on_insert, state->pt_direction,
                                   p.split.ground_reaction, p.patellar_tendon.minimum_tension);

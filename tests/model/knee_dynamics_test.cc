@@ -5,29 +5,13 @@
 #include <Eigen/Eigenvalues>
 
 #include "kneesim/common/error.h"
-#include "kneesim/implant/parametric_implant.h"
 #include "kneesim/solvers/dynamic_cycle.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
+#include "knee_test_support.h"
 
 namespace kneesim {
-namespace {
-const ImplantDescription& Size4Implant() {
-  static const ImplantDescription implant = GenerateParametricImplant(ParametersForSize(4));
-  return implant;
-}
-
-// A loaded, calibrated state near extension (as in the equilibrium's Jacobian test).
-KneeState MakeLoadedState(const QuasiStaticCycleSolver& solver) {
-  KneeState state = solver.MakeInitialState();
-  state.q.psi = 0.01;
-  state.q.phi = -0.005;
-  state.q.quadriceps_tension = 300;
-  state.collaterals_calibrated = true;
-  state.mcl_reference_length = 0.07;
-  state.lcl_reference_length = 0.05;
-  return state;
-}
-}  // namespace
+using test::MakeLoadedState;
+using test::Size4Implant;
 
 TEST_CASE("Knee dynamics: forces are the equilibrium's, the damping is modal at the asked ratio",
           "[model][dynamic]") {

@@ -2,30 +2,18 @@
 
 #include <catch2/catch.hpp>
 
-#include "kneesim/implant/parametric_implant.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
+#include "knee_test_support.h"
 
 namespace kneesim {
-namespace {
-const ImplantDescription& Size4Implant() {
-  static const ImplantDescription implant = GenerateParametricImplant(ParametersForSize(4));
-  return implant;
-}
-}  // namespace
+using test::Size4Implant;
 
 TEST_CASE("Knee equilibrium Jacobian matches central finite differences", "[model]") {
   KneeParameters parameters;
   parameters.contact.law.kind = ContactLawKind::kElasticFoundation;  // smooth in the overlap
   const KneeModel model(Size4Implant(), parameters);
   const QuasiStaticCycleSolver solver(model);
-  KneeState state = solver.MakeInitialState();
-  state.q.flexion = 0.0;
-  state.q.psi = 0.01;
-  state.q.phi = -0.005;
-  state.q.quadriceps_tension = 300;
-  state.collaterals_calibrated = true;
-  state.mcl_reference_length = 0.07;
-  state.lcl_reference_length = 0.05;
+  KneeState state = test::MakeLoadedState(solver);
   LoadSplit split;
   split.f_ground = 490.5;
   split.tendon_tension_target = 200;

@@ -35,6 +35,9 @@ KneeConfiguration PredictConfiguration(const KneeConfiguration& before, const Kn
 void CommitSolvedSample(const KneeModel& model, const KneeForces& forces, const KneeConfiguration& q_last,
                         KneeState* state);
 
+/// A sample's result with its input echo (index, time, flexion, F^B, M^B) filled in.
+SampleResult MakeSampleResult(int index, const LoadSample& load, bool has_moments);
+
 /// The reported kinematics (model.md section 7) of the state's configuration.
 SampleKinematics CalcSampleKinematics(const KneeModel& model, const KneeState& state);
 
