@@ -55,6 +55,9 @@ void Run(const RunOptions& o) {
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     };
   }
+  // The solver's own lines, for chasing a slow or failing sample.
+  if (const char* debug = std::getenv("KNEESIM_DEBUG"); debug && *debug && std::string(debug) != "0")
+    request.on_solver_diagnostic = [](const std::string& line) { std::cerr << line << "\n"; };
   const RunOutcome outcome = RunSimulation(request);
   const RunSummary& s = outcome.summary;
   std::cout << (outcome.complete ? "complete" : "INCOMPLETE") << ": " << outcome.samples_solved << "/"

@@ -51,6 +51,11 @@ DynamicCycleSolver::DynamicCycleSolver(const KneeModel& model)
 
 KneeState DynamicCycleSolver::MakeInitialState() const { return quasi_static_.MakeInitialState(); }
 
+void DynamicCycleSolver::set_diagnostic_sink(std::function<void(const std::string&)> sink) {
+  quasi_static_.set_diagnostic_sink(sink);
+  CycleSolver::set_diagnostic_sink(std::move(sink));
+}
+
 void DynamicCycleSolver::SolveCycle(const LoadSeries& loads, KneeState* state,
                                     const std::function<void(const SampleResult&)>& on_sample, int first,
                                     int last) const {
@@ -107,6 +112,13 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
     if (report.success) report = integrator_->Advance(interval.t1);
     diag.newton_iterations += int(report.nonlinear_iterations);
     ++diag.shooting_passes;
+    if (diagnostic_sink_) {
+      std::ostringstream line;
+      line << "sample " << index << " pass " << pass << ": quadriceps " << tension1 << " N, IDA " << report.steps
+           << " steps, " << report.nonlinear_iterations << " Newton iterations, " << report.error_test_failures
+           << " error-test failures, last step " << report.last_step << " s" << (report.success ? "" : ", FAILED");
+      diagnostic_sink_(line.str());
+    }
     if (!report.success) {
       *state = start_state;
       std::ostringstream s;

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -287,11 +286,14 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
       const auto solve_start = std::chrono::steady_clock::now();
       NewtonReport report = newton_->Solve(equilibrium, &u, options);
       diag.newton_iterations += report.iterations;
-      if (std::getenv("KNEESIM_DEBUG"))
-        std::fprintf(stderr, "sample %d update %d: conv=%d it=%d evals=%d res=%g %s (%.3f s)\n", index, update,
-                     report.converged, report.iterations, report.residual_evaluations, report.residual_norm,
-                     report.message.c_str(),
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count());
+      if (diagnostic_sink_) {
+        char line[512];
+        std::snprintf(line, sizeof line, "sample %d update %d: conv=%d it=%d evals=%d res=%g %s (%.3f s)", index,
+                      update, report.converged, report.iterations, report.residual_evaluations, report.residual_norm,
+                      report.message.c_str(),
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count());
+        diagnostic_sink_(line);
+      }
       std::string tried = "Newton with line search from the previous sample";
       if (!report.converged) {
         // Newton's line search stalls where friction saturates in a weakly held

@@ -68,6 +68,7 @@ RunOutcome RunSimulation(const RunRequest& request) {
 
   const KneeModel model(request.implant, request.parameters);
   const std::unique_ptr<CycleSolver> solver = MakeCycleSolver(model);
+  if (request.on_solver_diagnostic) solver->set_diagnostic_sink(request.on_solver_diagnostic);
   // A resumed run checks its checkpoint before it touches any file of the folder.
   const std::filesystem::path checkpoint_path = request.output_dir / "checkpoint.bin";
   RunCheckpoint checkpoint;

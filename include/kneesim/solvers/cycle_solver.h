@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "kneesim/loads/load_series.h"
 #include "kneesim/model/knee_model.h"
@@ -26,6 +27,16 @@ class CycleSolver {
   virtual void SolveCycle(const LoadSeries& loads, KneeState* state,
                           const std::function<void(const SampleResult&)>& on_sample, int first = 0,
                           int last = -1) const = 0;
+
+  /// Receives one line per nonlinear solve or integration (iterations, residual, time)
+  /// when set, for a user chasing a slow or failing sample (`kneesim run` prints them
+  /// with KNEESIM_DEBUG=1).
+  virtual void set_diagnostic_sink(std::function<void(const std::string&)> sink) {
+    diagnostic_sink_ = std::move(sink);
+  }
+
+ protected:
+  std::function<void(const std::string&)> diagnostic_sink_;
 };
 
 /// The solver the model's parameters ask for (dynamics.mode): QuasiStaticCycleSolver

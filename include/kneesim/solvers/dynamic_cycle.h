@@ -40,6 +40,9 @@ class DynamicCycleSolver : public CycleSolver {
                   const std::function<void(const SampleResult&)>& on_sample, int first = 0,
                   int last = -1) const override;
 
+  /// Also hands the sink to the quasi-static solver of the first sample.
+  void set_diagnostic_sink(std::function<void(const std::string&)> sink) override;
+
   /// Integrates from sample `previous` (the state) to `load`, in place.
   SampleResult SolveSample(int index, const LoadSample& previous, const LoadSample& load, bool has_moments,
                            KneeState* state) const;

@@ -30,6 +30,8 @@ struct RunRequest {
   std::filesystem::path output_dir;
   /// Called after each solved sample with (solved so far, total).
   std::function<void(const SampleResult&, int, int)> on_progress;
+  /// Optional: the cycle solver's diagnostic lines (CycleSolver::set_diagnostic_sink).
+  std::function<void(const std::string&)> on_solver_diagnostic;
   /// Continue from output_dir/checkpoint.bin instead of starting over (see
   /// RunSimulation).
   bool resume = false;
