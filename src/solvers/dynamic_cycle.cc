@@ -15,16 +15,22 @@ namespace {
 // Shooting passes per sample: the tendon's response to the quadriceps tension is
 // nearly linear, so two passes (a guess and one correction) are the rule.
 constexpr int kMaxShootingPasses = 8;
+// From this pass on, a sample whose shooting has not converged is integrated with the
+// relative tolerance times kTightening: the tendon's tension at the end carries the
+// integration error (its stiffness times the position error, about 0.05 N at 1e-4),
+// as large as the force tolerance the shooting must meet.
+constexpr int kTightPass = 3;
+constexpr double kTightening = 0.01;
 // IDA's absolute tolerances: positions the relative tolerance of 1 mm (1 nm, and
 // 1 nrad, at 1e-6), far below the contact's penetrations of tens of micrometres;
 // velocities 1 mm/s, since only the positions at the samples are reported.
 constexpr double kPositionScale = 1e-3;  // m
 constexpr double kVelocityTolerance = 1e-3;  // m/s, rad/s
 
-ImplicitIntegratorOptions MakeIntegratorOptions(const KneeParameters& p) {
+ImplicitIntegratorOptions MakeIntegratorOptions(const KneeParameters& p, double tightening) {
   ImplicitIntegratorOptions options;
-  options.relative_tolerance = p.dynamics.relative_tolerance;
-  options.position_absolute_tolerance = p.dynamics.relative_tolerance * kPositionScale;
+  options.relative_tolerance = tightening * p.dynamics.relative_tolerance;
+  options.position_absolute_tolerance = options.relative_tolerance * kPositionScale;
   options.velocity_absolute_tolerance = kVelocityTolerance;
   // A-stable BDF: the contact's stiff modes are lightly damped (the model has no damping).
   options.max_order = 2;
@@ -42,7 +48,9 @@ std::string DescribeSample(int index, const LoadSample& load) {
 DynamicCycleSolver::DynamicCycleSolver(const KneeModel& model)
     : model_(model),
       quasi_static_(model),
-      integrator_(std::make_unique<ImplicitIntegrator>(KneeDynamics::kSize, MakeIntegratorOptions(model.parameters()))) {
+      integrator_(std::make_unique<ImplicitIntegrator>(KneeDynamics::kSize, MakeIntegratorOptions(model.parameters(), 1.0))),
+      tight_integrator_(
+          std::make_unique<ImplicitIntegrator>(KneeDynamics::kSize, MakeIntegratorOptions(model.parameters(), kTightening))) {
   if (model.parameters().contact.law.kind == ContactLawKind::kAugmentedLagrangian)
     throw InputError("dynamics.mode", "contact.law",
                      "the dynamic mode needs a compliant contact law (elastic-foundation or bilinear), not "
@@ -103,13 +111,15 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
 
   Eigen::VectorXd F;
   double tendon_error = 0.0;
+  double last_tension = 0.0, last_error = 0.0;  // the pass before, for the secant
   for (int pass = 0;; ++pass) {
     if (pass > 0) *state = start_state;
     interval.quadriceps_tension1 = tension1;
     KneeDynamics dynamics(model_, state, interval);
+    ImplicitIntegrator& integrator = pass < kTightPass ? *integrator_ : *tight_integrator_;
     IntegratorReport report =
-        integrator_->Initialize(dynamics, interval.t0, dynamics.GetCoordinates(), dynamics.GetVelocities());
-    if (report.success) report = integrator_->Advance(interval.t1);
+        integrator.Initialize(dynamics, interval.t0, dynamics.GetCoordinates(), dynamics.GetVelocities());
+    if (report.success) report = integrator.Advance(interval.t1);
     diag.newton_iterations += int(report.nonlinear_iterations);
     ++diag.shooting_passes;
     if (diagnostic_sink_) {
@@ -126,7 +136,7 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
         << " s: " << report.message << " (shooting pass " << pass << ", quadriceps " << tension1 << " N)";
       throw NumericalError(s.str());
     }
-    dynamics.SetEndState(integrator_->positions(), integrator_->velocities());
+    dynamics.SetEndState(integrator.positions(), integrator.velocities());
     double slope = 0.0;
     dynamics.CalcEndResidual(&F, &slope);
     tendon_error = F(KneeEquilibrium::kQuadriceps);
@@ -140,6 +150,15 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
         << " N/N; tolerance " << p.solver.force_tolerance << " N)";
       throw NumericalError(s.str());
     }
+    // The first correction takes the static slope; later ones the secant through the
+    // last two passes, which also holds the lag of the damped bodies behind the
+    // quadriceps' ramp (the dynamic response can be half the static one).
+    if (pass > 0 && tension1 != last_tension) {
+      const double secant = (tendon_error - last_error) / (tension1 - last_tension);
+      if (secant > 0 && std::isfinite(secant)) slope = secant;
+    }
+    last_tension = tension1;
+    last_error = tendon_error;
     tension1 -= tendon_error / slope;
   }
 

@@ -8,11 +8,12 @@
 // and the split's lagged quantities those of the interval's start, as the
 // quasi-static solver takes them. The quadriceps tension at the interval's end is the
 // unknown of a one-dimensional shooting: it is corrected (Newton, with the static
-// condensation of the equilibrium's Jacobian as the slope) and the interval
+// condensation of the equilibrium's Jacobian as the first slope, then secants) and the interval
 // integrated again until the patellar tendon carries the split's target at the end,
-// within the solver's force tolerance. The friction history is committed at every
-// sample, as in the quasi-static mode: within an interval the regularised stick
-// acts from the last sample's contact.
+// within the solver's force tolerance (from the fourth pass with IDA's tolerance a
+// hundred times tighter: the tendon's end tension carries the integration error).
+// The friction history is committed at every sample, as in the quasi-static mode:
+// within an interval the regularised stick acts from the last sample's contact.
 //
 // Only the compliant contact laws: the augmented Lagrangian's multiplier updates
 // between re-solves of a sample have no counterpart in a time integration.
@@ -51,6 +52,7 @@ class DynamicCycleSolver : public CycleSolver {
   const KneeModel& model_;
   QuasiStaticCycleSolver quasi_static_;
   std::unique_ptr<ImplicitIntegrator> integrator_;
+  std::unique_ptr<ImplicitIntegrator> tight_integrator_;  // for shootings that stall (see dynamic_cycle.cc)
 };
 
 }  // namespace kneesim
