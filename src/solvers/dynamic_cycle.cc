@@ -13,7 +13,7 @@ namespace kneesim {
 namespace {
 
 // Shooting passes per sample: the tendon's response to the quadriceps tension is
-// nearly linear, so two passes (a guess and one correction) are the rule.
+// nearly linear, so one to three passes are the rule (GC6 needed up to six).
 constexpr int kMaxShootingPasses = 8;
 // From this pass on, a sample whose shooting has not converged is integrated with the
 // relative tolerance times kTightening: the tendon's tension at the end carries the
@@ -32,7 +32,8 @@ ImplicitIntegratorOptions MakeIntegratorOptions(const KneeParameters& p, double 
   options.relative_tolerance = tightening * p.dynamics.relative_tolerance;
   options.position_absolute_tolerance = options.relative_tolerance * kPositionScale;
   options.velocity_absolute_tolerance = kVelocityTolerance;
-  // A-stable BDF: the contact's stiff modes are lightly damped (the model has no damping).
+  // A-stable BDF: orders 3-5 are not, and the contact's stiff modes are only damped at
+  // the damping ratio (0.2 of critical by default).
   options.max_order = 2;
   return options;
 }
