@@ -21,6 +21,7 @@ add_library(kneesim
   geometry/triangle_mesh.cc
   geometry/mesh_io.cc
   geometry/mesh_proximity.cc
+  geometry/distance_bound_grid.cc
   geometry/mesh_validation.cc
   # loads: load series, readers, reconstructed cycles
   loads/load_series_reader.cc

@@ -13,6 +13,7 @@ add_executable(kneesim_tests
   math/patellofemoral_kinematics_test.cc
   math/convert_cli_test.cc
   geometry/triangle_mesh_test.cc
+  geometry/mesh_proximity_test.cc
   implant/implant_description_io_test.cc
   implant/parametric_implant_test.cc
   numerics/implicit_integrator_test.cc

@@ -7,7 +7,6 @@
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "kneesim/common/error.h"
@@ -54,12 +53,10 @@ std::pair<Vector3, TriangleFeature> CalcClosestPointOnTriangle(const Vector3& p,
 }
 
 struct MeshProximity::Bvh {
-  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
-  std::unique_ptr<fcl::CollisionObjectd> object;
+  std::unique_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
 };
 
-MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)) {
-  KNEESIM_DEMAND(mesh_.triangle_count() > 0);
+MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), distance_bound_(mesh_) {
   const auto nv = std::int32_t(mesh_.vertex_count());
   const auto nt = std::int32_t(mesh_.triangle_count());
 
@@ -130,7 +127,7 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)) {
 
   // FCL bounding-volume hierarchy for global queries.
   bvh_ = std::make_unique<Bvh>();
-  bvh_->model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  bvh_->model = std::make_unique<fcl::BVHModel<fcl::OBBRSSd>>();
   std::vector<fcl::Vector3d> points(mesh_.vertices.begin(), mesh_.vertices.end());
   std::vector<fcl::Triangle> tris;
   tris.reserve(nt);
@@ -138,7 +135,6 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)) {
   bvh_->model->beginModel();
   bvh_->model->addSubModel(points, tris);
   bvh_->model->endModel();
-  bvh_->object = std::make_unique<fcl::CollisionObjectd>(bvh_->model);
 }
 
 MeshProximity::~MeshProximity() = default;
@@ -287,10 +283,15 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
   // Otherwise walk to the closest neighbour until none is closer. A walk that ends
   // farther away than that may have found a remote part of the surface (the far
   // side of a condyle): only the global query is trustworthy there, and callers
-  // rely on far distances being true (they cull nodes by them).
+  // rely on far distances being true (they cull nodes by them). The walk comes
+  // first even from a far hint: a node that slid some triangles along the surface
+  // since its last query is found again by walking.
+  auto trusted = [&](const ClosestPoint& answer) {
+    return std::abs(answer.signed_distance) > local_trust_distance_ ? FindClosestPointGlobal(p, &answer, counters)
+                                                                     : answer;
+  };
   for (int step = 0; step < kMaxWalkSteps; ++step) {
-    if (std::abs(best.signed_distance) > local_trust_distance_) return FindClosestPointGlobal(p, counters);
-    if (best.feature == TriangleFeature::kFace && IsFaceAnswerFinal(best)) return best;
+    if (best.feature == TriangleFeature::kFace && IsFaceAnswerFinal(best)) return trusted(best);
     const double best_distance = std::abs(best.signed_distance);
     ClosestPoint candidate_best = best;
     const auto& tri = mesh_.triangles[best.triangle];
@@ -310,33 +311,44 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
       }
     }
     if (counters) ++counters->walk_steps;
-    if (candidate_best.triangle == best.triangle) return best;  // a local minimum over the ring
+    if (candidate_best.triangle == best.triangle) return trusted(best);  // a local minimum over the ring
     if (best.feature == TriangleFeature::kFace &&
         !(std::abs(candidate_best.signed_distance) < best_distance - 1e-15)) {
-      return best;  // a face answer no neighbour improves on
+      return trusted(best);  // a face answer no neighbour improves on
     }
     if (!(std::abs(candidate_best.signed_distance) < best_distance - 1e-15 ||
           candidate_best.feature == TriangleFeature::kFace)) {
-      return candidate_best;
+      return trusted(candidate_best);
     }
     best = candidate_best;
   }
-  return FindClosestPointGlobal(p, counters);
+  return FindClosestPointGlobal(p, &best, counters);
 }
 
 ClosestPoint MeshProximity::FindClosestPointGlobal(const Vector3& p,
                                                    ProximityCounters* counters) const {
+  return FindClosestPointGlobal(p, nullptr, counters);
+}
+
+ClosestPoint MeshProximity::FindClosestPointGlobal(const Vector3& p, const ClosestPoint* candidate,
+                                                   ProximityCounters* counters) const {
   if (counters) ++counters->global_queries;
   // A point is a sphere of negligible radius; against FCL's triangle soup the
   // distance is the unsigned point-surface distance and b1 the closest triangle.
-  static const auto point_shape = std::make_shared<fcl::Sphered>(1e-12);
-  fcl::CollisionObjectd point(point_shape, fcl::Transform3d(Eigen::Translation3d(p)));
+  static const fcl::Sphered point_shape(1e-12);
   fcl::DistanceRequestd request;
-  request.enable_nearest_points = true;
+  request.enable_nearest_points = false;
   fcl::DistanceResultd result;
-  fcl::distance(bvh_->object.get(), &point, request, result);
+  // A candidate's distance bounds the answer: the traversal prunes every bounding
+  // volume farther than that, and finding nothing nearer means the candidate is it.
+  if (candidate) result.min_distance = std::abs(candidate->signed_distance) * (1 + 1e-12) + 1e-15;
+  fcl::distance(bvh_->model.get(), fcl::Transform3d::Identity(), &point_shape,
+                fcl::Transform3d(Eigen::Translation3d(p)), request, result);
   std::int32_t t = std::int32_t(result.b1);
-  if (t < 0 || t >= std::int32_t(mesh_.triangle_count())) t = 0;
+  if (t < 0 || t >= std::int32_t(mesh_.triangle_count())) {
+    if (candidate) return *candidate;
+    t = 0;
+  }
   ClosestPoint best = EvaluateTriangle(p, t);
   // FCL picks one of possibly several equidistant triangles at an edge or vertex;
   // prefer a neighbour whose face interior is as close (exact normal).

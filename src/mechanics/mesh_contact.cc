@@ -135,18 +135,41 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
   // Culling: a node known to be outside by more than its cut-off stays outside
   // while it has moved less than the difference.
   const double cutoff = (ctx.al ? state->multiplier[i] / ctx.normal_law.penalty : 0.0) + kCullingMargin;
-  if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff &&
-      (y - state->last_query_y_A[i]).norm() < state->last_query_distance[i] - cutoff) {
-    state->gap[i] = state->last_query_distance[i];
-    return;
+  if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff) {
+    const double moved = (y - state->last_query_y_A[i]).norm();
+    if (moved < state->last_query_distance[i] - cutoff) {
+      state->gap[i] = state->last_query_distance[i];
+      return;
+    }
+    // Beyond that ball the master's distance bound may still keep the node out of
+    // reach: farther than the cut-off plus the boundary fade, no force acts, and
+    // if the straight path from the last known place passes no closer to the
+    // surface than zero (moved < both distance bounds' sum, each 1-Lipschitz) the
+    // node has not crossed it. It is culled from here on the bound, which spares
+    // the exact query far from the surface, the costly global one.
+    const double bound = master_->CalcDistanceLowerBound(y) - kBoundaryFade;
+    if (bound > cutoff && moved < state->last_query_distance[i] + bound) {
+      state->last_query_y_A[i] = y;
+      state->last_query_distance[i] = bound;
+      state->gap[i] = bound;
+      return;
+    }
   }
   const ClosestPoint cp = master_->FindClosestPoint(y, state->hint_triangle[i], &state->counters);
   state->hint_triangle[i] = cp.triangle;
   state->last_query_y_A[i] = y;
   state->last_query_distance[i] = cp.signed_distance;
   state->gap[i] = cp.signed_distance;
-  // Gap, normal and their derivatives on the smooth surface through the facets.
-  const MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, ctx.with_stiffness);
+  // Gap, normal and their derivatives on the smooth surface through the facets;
+  // the derivatives only for a node that carries pressure (most queried nodes are
+  // near the surface but out of contact).
+  const bool boundary = master_->IsBoundaryFeature(cp.triangle, cp.feature);
+  MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, false);
+  if (!boundary && ctx.normal_law.CalcPressure(-surface.gap, state->multiplier[i]).pressure <= 0) {
+    state->gap[i] = surface.gap;
+    return;
+  }
+  if (ctx.with_stiffness) surface = master_->CalcSmoothSurface(cp, y, true);
   // Beyond an open patch's boundary the gap is measured to the surface continued by
   // its tangent plane at the boundary, and the node's force fades out with its
   // tangential distance s beyond it, w = 1 - 3 x^2 + 2 x^3, x = s / kBoundaryFade:
@@ -154,7 +177,7 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
   // patella over the intercondylar notch) meets no jump in force.
   double weight = 1.0;
   Vector3 dweight_dy = Vector3::Zero();
-  if (master_->IsBoundaryFeature(cp.triangle, cp.feature)) {
+  if (boundary) {
     const Vector3 r = y - surface.p_MS;
     const Vector3 r_t = r - surface.gap * surface.n;
     const double s = r_t.norm();

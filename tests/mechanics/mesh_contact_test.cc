@@ -184,6 +184,39 @@ TEST_CASE("Contact pair obeys Newton's third law", "[mechanics][contact]") {
   CHECK(total.norm() < 1e-9 * f_B.norm() * 0.02);
 }
 
+TEST_CASE("Culling hides no force: a warm state's evaluations equal a fresh state's along a path that leaves, "
+          "returns and jumps into contact",
+          "[mechanics][contact]") {
+  // The warm state skips nodes by their last distance, and by the master's distance
+  // bound once they have moved; a fresh state queries every node from scratch.
+  const auto sphere = std::make_shared<MeshProximity>(test::MakeLowerSphereCap(0.02, 0.006, 40));
+  const MeshContactPair pair(sphere, test::MakeSquarePatch(0.012, 48), FoundationLaw(), FrictionLaw{});
+  MeshContactState warm = pair.MakeState();
+  std::vector<RigidTransform> path;
+  // Off the meshes' symmetry lines: a node straight behind a vertex has several
+  // equally close faces, and either is a right answer.
+  auto at = [](double x, double height) {
+    return Pose(RotY(0.2 * x / 0.003), Vector3(x + 1.37e-4, 0.91e-4, 0.02 + height));
+  };
+  for (int k = 0; k <= 20; ++k) path.push_back(at(0.0, -2e-4 + k * 3e-4));          // lift to 5.8 mm
+  for (int k = 1; k <= 10; ++k) path.push_back(at(3e-4 * k, 5.8e-3));               // slide 3 mm out of reach
+  for (int k = 1; k <= 12; ++k) path.push_back(at(3e-3, 5.8e-3 - k * 4e-4));       // come back down to 1 mm
+  path.push_back(at(3e-3, -5e-4));                                                  // jump 1.5 mm into contact
+  for (int k = 1; k <= 10; ++k) path.push_back(at(3e-3 - 3e-4 * k, -5e-4 + 3e-5 * k));  // slide back in contact
+  int loaded = 0;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    INFO("pose " << k);
+    PairWrench warm_wrench, fresh_wrench;
+    MeshContactState fresh = pair.MakeState();
+    pair.Evaluate(path[k], RigidTransform::Identity(), &warm, &warm_wrench, false);
+    pair.Evaluate(path[k], RigidTransform::Identity(), &fresh, &fresh_wrench, false);
+    const double scale = std::max(1.0, fresh_wrench.wrench.norm());
+    REQUIRE((warm_wrench.wrench - fresh_wrench.wrench).norm() <= 1e-9 * scale);
+    loaded += fresh_wrench.wrench.norm() > 1.0;
+  }
+  CHECK(loaded >= 12);  // the path was in contact at both ends
+}
+
 TEST_CASE("Contact tangent stiffness matches central finite differences",
           "[mechanics][contact]") {
   // Two set-ups: a finely meshed sphere on a plane of nodes (closest points on faces);

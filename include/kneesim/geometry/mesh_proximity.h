@@ -18,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "kneesim/geometry/distance_bound_grid.h"
 #include "kneesim/geometry/triangle_mesh.h"
 
 namespace kneesim {
@@ -108,6 +109,10 @@ class MeshProximity {
   /// point lies beyond the patch, not in front of or behind it.
   bool IsBoundaryFeature(std::int32_t triangle, TriangleFeature feature) const;
 
+  /// A lower bound on the unsigned distance from `p_MP` to the surface, m, in
+  /// constant time (DistanceBoundGrid): for culling, where no exact distance is needed.
+  double CalcDistanceLowerBound(const Vector3& p_MP) const { return distance_bound_.CalcLowerBound(p_MP); }
+
   /// Global query through the bounding-volume hierarchy, no hint.
   ClosestPoint FindClosestPointGlobal(const Vector3& p_MP,
                                       ProximityCounters* counters = nullptr) const;
@@ -115,9 +120,13 @@ class MeshProximity {
  private:
   ClosestPoint EvaluateTriangle(const Vector3& p_MP, std::int32_t triangle) const;
   bool IsFaceAnswerFinal(const ClosestPoint& face_answer) const;
+  /// The global query, given a `candidate` answer (nullable) that bounds the distance.
+  ClosestPoint FindClosestPointGlobal(const Vector3& p_MP, const ClosestPoint* candidate,
+                                      ProximityCounters* counters) const;
   Vector3 CalcFeaturePseudonormal(std::int32_t triangle, TriangleFeature feature) const;
 
   TriangleMesh mesh_;
+  DistanceBoundGrid distance_bound_;
   double local_trust_distance_ = 0.0;  // m: farther local answers go global
   std::vector<Vector3> face_normals_;                       // unit
   std::vector<Vector3> vertex_pseudonormals_;               // unit, angle-weighted
