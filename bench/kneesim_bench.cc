@@ -181,7 +181,10 @@ void BenchAnalyticPairs() {
 
 void BenchCycle(const std::string& name, const ImplantDescription& implant, const LoadSeries& loads,
                 const KneeParameters& parameters) {
+  const auto build_start = Clock::now();
   const KneeModel model(implant, parameters);
+  std::printf("%-18s model built in %.3f s (contact nodes, closest-point and distance-bound structures)\n",
+              name.c_str(), Seconds(build_start));
   const std::unique_ptr<CycleSolver> solver = MakeCycleSolver(model);
   RunCheckpoint checkpoint;
   KneeState& state = checkpoint.state;

@@ -3,6 +3,7 @@ include(Catch)
 add_executable(kneesim_tests
   test_main.cc
   common/error_test.cc
+  common/hash_test.cc
   math/rotation_test.cc
   math/angle_sequence_test.cc
   math/cardan_angles_test.cc

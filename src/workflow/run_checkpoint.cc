@@ -190,7 +190,7 @@ void Visit(A& a, RunCheckpoint& c) {
 // Header: magic, format version, then the sizes of the number types (a checkpoint
 // from another kind of machine is refused rather than misread).
 constexpr char kMagic[8] = {'K', 'N', 'S', 'M', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kFormatVersion = 4;  // 2: the quadriceps wrap force; 3: the start predictor; 4: velocities
+constexpr std::uint32_t kFormatVersion = 5;  // 2: the quadriceps wrap force; 3: the start predictor; 4: velocities; 5: word checksum
 constexpr std::uint8_t kTypeSizes[4] = {sizeof(double), sizeof(int), sizeof(std::size_t), sizeof(void*)};
 
 }  // namespace detail
@@ -205,7 +205,7 @@ void WriteRunCheckpoint(const std::filesystem::path& path, const RunCheckpoint& 
   std::uint8_t sizes[4];
   std::memcpy(sizes, detail::kTypeSizes, 4);
   header.Raw(sizes, 4);
-  std::uint64_t length = payload.bytes().size(), hash = CalcFnv1a64(payload.bytes());
+  std::uint64_t length = payload.bytes().size(), hash = CalcWordChecksum64(payload.bytes());
   header.Raw(&length, 1);
   header.Raw(&hash, 1);
   file += header.bytes();
@@ -237,7 +237,7 @@ RunCheckpoint ReadRunCheckpoint(const std::filesystem::path& path) {
   if (payload.size() != length)
     throw InputError(path.string(), "header", "checkpoint truncated: " + std::to_string(payload.size()) +
                                                   " bytes of payload, the header says " + std::to_string(length));
-  if (CalcFnv1a64(payload) != hash)
+  if (CalcWordChecksum64(payload) != hash)
     throw InputError(path.string(), "payload", "checkpoint damaged: its hash does not match the header");
   RunCheckpoint checkpoint;
   detail::ArchiveReader reader(payload, path.string());

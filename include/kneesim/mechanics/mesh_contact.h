@@ -50,8 +50,10 @@ struct ContactRegionSummary {
 /// Mutable state of one contact pair.
 struct MeshContactState {
   std::vector<std::int32_t> hint_triangle;   ///< warm start per node, -1 none
-  std::vector<double> last_query_distance;   ///< signed distance at the last query, m
-  std::vector<Vector3> last_query_y_A;       ///< node position in A at the last query, m
+  /// Signed distance at the last query, m, or a lower bound on the distance (of a
+  /// node known to be outside) where the master's distance bound culled it.
+  std::vector<double> last_query_distance;
+  std::vector<Vector3> last_query_y_A;       ///< node position in A at the last query or bound, m
   std::vector<double> multiplier;            ///< augmented-Lagrangian lambda_i, Pa
   double penalty_scale = 1.0;                ///< k_pen / initial k_pen in this sample's updates
   double max_multiplier = 0.0;               ///< max_i lambda_i, Pa (bounds every node's reach)
@@ -132,7 +134,9 @@ class MeshContactPair {
   FrictionLaw friction_law_;
   // Broad phase: nodes in clusters (CSR) with bounding spheres in B, and the master's
   // bounding box in A; a cluster whose sphere is farther from the box than any
-  // node's reach is skipped as a whole.
+  // node's reach is skipped as a whole. Within a cluster a node is culled while its
+  // last distance, or the master's distance bound, keeps it out of reach
+  // (EvaluateNode).
   std::vector<Vector3> cluster_centre_B_;
   std::vector<double> cluster_radius_;
   std::vector<int> cluster_offsets_, cluster_nodes_;

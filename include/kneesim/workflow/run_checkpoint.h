@@ -7,7 +7,8 @@
 // split's lagged quantities) and the results solved so far (so results.csv and the
 // summary's peaks can be rebuilt exactly). The file is binary, for this machine only:
 // a header names the format and its version, the sizes of the number types and the
-// run's key; a 64-bit FNV-1a hash of the payload detects a damaged file.
+// run's key; a 64-bit word checksum of the payload (CalcWordChecksum64) detects a
+// damaged file.
 
 #include <filesystem>
 #include <string>

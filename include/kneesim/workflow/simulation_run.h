@@ -43,7 +43,8 @@ struct RunRequest {
 /// The run writes output_dir/checkpoint.bin after every this many samples, and after
 /// the last good sample when one fails; it removes it when the run completes.
 /// Measured (kneesim_bench): a checkpoint holding the whole knee bend is 3.8 MB and
-/// takes 16 ms to write, 2 % of the time of the 20 samples between checkpoints.
+/// takes about 8 ms to write, 9 % of the time of the 20 samples between checkpoints
+/// at the cycle's end (about half that on average over a cycle, as it grows).
 constexpr int kCheckpointIntervalSamples = 20;
 
 struct RunOutcome {
