@@ -393,33 +393,30 @@ void QuasiStaticCycleSolver::SolveCycle(const LoadSeries& loads, KneeState* stat
                                         int first, int last) const {
   if (last < 0) last = int(loads.samples.size());
   if (state->solved_samples == 0 && first < last) ApproachFirstSample(loads.samples[first], state);
-  // The cutbacks' copy of the state, held through the cycle: assigning into it
-  // reuses its storage (both contacts' per-node arrays, megabytes on fine meshes).
-  KneeState backup;
   for (int i = first; i < last; ++i) {
     if (i == 0) {
       on_sample(SolveSample(i, loads.samples[i], loads.has_moments, state));
       continue;
     }
-    on_sample(SolveSampleWithCutbacks(i, loads.samples[i - 1], loads.samples[i], loads.has_moments, state, &backup));
+    on_sample(SolveSampleWithCutbacks(i, loads.samples[i - 1], loads.samples[i], loads.has_moments, state));
   }
 }
 
 SampleResult QuasiStaticCycleSolver::SolveSampleWithCutbacks(int index, const LoadSample& previous,
                                                              const LoadSample& load, bool has_moments,
-                                                             KneeState* state, KneeState* start) const {
+                                                             KneeState* state) const {
   // A sample the solver cannot reach from the previous one is approached in 2, 4, 8
   // substeps (flexion, time and forces interpolated linearly; friction committed at
   // each), as a finer load series would be: where the femur revolves about C off the
   // posterior condyles' centre, each 0.3 deg of deep flexion moves the contact by tens
   // of micrometres, kilonewtons on the polyethylene.
-  *start = *state;
+  const KneeState start = *state;
   try {
     return SolveSample(index, load, has_moments, state);
   } catch (const NumericalError& first_failure) {
     std::string tried;
     for (int substeps : {2, 4, 8}) {
-      *state = *start;
+      *state = start;
       try {
         for (int k = 1; k < substeps; ++k)
           SolveSample(index, InterpolateLoad(previous, load, double(k) / substeps), false, state);
@@ -430,7 +427,7 @@ SampleResult QuasiStaticCycleSolver::SolveSampleWithCutbacks(int index, const Lo
         tried += (tried.empty() ? "" : ", ") + std::to_string(substeps);
       }
     }
-    *state = *start;
+    *state = start;
     throw NumericalError(std::string(first_failure.what()) + "; then " + tried + " substeps from the previous sample");
   }
 }

@@ -65,9 +65,8 @@ class QuasiStaticCycleSolver : public CycleSolver {
 
  private:
   void ApproachFirstSample(const LoadSample& first, KneeState* state) const;
-  /// `start` receives the state before the sample, from which the cutbacks begin.
   SampleResult SolveSampleWithCutbacks(int index, const LoadSample& previous, const LoadSample& load,
-                                       bool has_moments, KneeState* state, KneeState* start) const;
+                                       bool has_moments, KneeState* state) const;
   void CalibrateCollaterals(const LoadSample& load, KneeState* state) const;
   void SeatBodies(const LoadSplit& split, KneeState* state) const;
 
