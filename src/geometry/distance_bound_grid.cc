@@ -46,8 +46,8 @@ DistanceBoundGrid::DistanceBoundGrid(const TriangleMesh& mesh) {
   // within the reach of its bounding sphere, skipping those the sphere shows it
   // cannot lower. A cell ends at the smaller of the two, which is at most d: the
   // nearest triangle was either evaluated or skipped for being no nearer than the
-  // cell's value at the time. A cell no vertex reaches keeps the reach, which d
-  // exceeds.
+  // cell's value at the time. A cell that no triangle's ball reaches keeps the
+  // reach, which d exceeds.
   auto centre_index = [&](double x_m, double origin_m) { return (x_m - origin_m) / cell_ - 0.5; };
   auto for_cells_in_ball = [&](const Vector3& centre_m, double radius_m, auto&& visit) {
     const int k0 = std::max(0, int(std::ceil(centre_index(centre_m.z() - radius_m, origin_.z()))));

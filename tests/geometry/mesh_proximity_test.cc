@@ -53,6 +53,7 @@ double CalcLongestEdge(const TriangleMesh& mesh) {
 
 std::vector<NamedMesh> TestSurfaces() {
   return {{"sphere cap", test::MakeLowerSphereCap(0.02, 0.012, 24)},
+          {"plane of large triangles (vertices far from most cells)", test::MakeSquarePatch(0.04, 2)},
           {"bowl", test::MakeBowl(0.03, 0.015, 20), 0.03},
           {"built-in femoral component", GenerateParametricImplant(ParametersForSize(4)).femoral_component.contact_surface_G}};
 }

@@ -201,6 +201,8 @@ TEST_CASE("Culling hides no force: a warm state's evaluations equal a fresh stat
   for (int k = 0; k <= 20; ++k) path.push_back(at(0.0, -2e-4 + k * 3e-4));          // lift to 5.8 mm
   for (int k = 1; k <= 10; ++k) path.push_back(at(3e-4 * k, 5.8e-3));               // slide 3 mm out of reach
   for (int k = 1; k <= 12; ++k) path.push_back(at(3e-3, 5.8e-3 - k * 4e-4));       // come back down to 1 mm
+  path.push_back(at(3e-3, -2.5e-3));  // jump 3.5 mm, through the surface: deeper than the bound's reach
+  path.push_back(at(3e-3, 1e-3));
   path.push_back(at(3e-3, -5e-4));                                                  // jump 1.5 mm into contact
   for (int k = 1; k <= 10; ++k) path.push_back(at(3e-3 - 3e-4 * k, -5e-4 + 3e-5 * k));  // slide back in contact
   int loaded = 0;
