@@ -27,6 +27,7 @@ DistanceBoundGrid::DistanceBoundGrid(const TriangleMesh& mesh) {
   box_hi_ = bounds[1];
   // Cell size: the finest that keeps the grown box within kMaxCells.
   const Vector3 extent = box_hi_ - box_lo_;
+  KNEESIM_DEMAND(extent.allFinite());  // mesh readers refuse non-finite vertices
   auto cell_count = [&](double h) {
     const Vector3 n = (extent / h).array() + 2 * kReachCells + 1;
     return n.x() * n.y() * n.z();
