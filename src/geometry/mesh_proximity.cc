@@ -293,23 +293,30 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     if (best.feature == TriangleFeature::kFace && IsFaceAnswerFinal(best)) return trusted(best);
     const double best_distance = std::abs(best.signed_distance);
-    ClosestPoint candidate_best = best;
+    // The ring is compared by distance alone; the sign and normal are worked out for
+    // the winner only.
+    std::int32_t ring_best = best.triangle;
+    TriangleFeature ring_best_feature = best.feature;
+    double ring_best_distance = best_distance;
     const auto& tri = mesh_.triangles[best.triangle];
     for (int k = 0; k < 3; ++k) {
       const std::int32_t v = tri[k];
       for (std::int32_t i = vertex_triangle_offsets_[v]; i < vertex_triangle_offsets_[v + 1]; ++i) {
         const std::int32_t t = vertex_triangles_[i];
         if (t == best.triangle) continue;
-        const ClosestPoint c = EvaluateTriangle(p, t);
-        const double cd = std::abs(c.signed_distance);
-        const double bd = std::abs(candidate_best.signed_distance);
+        const auto [q, feature] = CalcClosestPointOnTriangle(p, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2));
+        const double cd = (p - q).norm();
         // Prefer a face-interior answer at equal distance: its normal is exact.
-        if (cd < bd - 1e-15 || (cd <= bd + 1e-15 && c.feature == TriangleFeature::kFace &&
-                                candidate_best.feature != TriangleFeature::kFace)) {
-          candidate_best = c;
+        if (cd < ring_best_distance - 1e-15 ||
+            (cd <= ring_best_distance + 1e-15 && feature == TriangleFeature::kFace &&
+             ring_best_feature != TriangleFeature::kFace)) {
+          ring_best = t;
+          ring_best_feature = feature;
+          ring_best_distance = cd;
         }
       }
     }
+    const ClosestPoint candidate_best = ring_best == best.triangle ? best : EvaluateTriangle(p, ring_best);
     if (counters) ++counters->walk_steps;
     if (candidate_best.triangle == best.triangle) return trusted(best);  // a local minimum over the ring
     if (best.feature == TriangleFeature::kFace &&
