@@ -40,6 +40,7 @@ DistanceBoundGrid::DistanceBoundGrid(const TriangleMesh& mesh) {
   ny_ = int(std::ceil((extent.y() + 2 * reach_) / cell_)) + 1;
   nz_ = int(std::ceil((extent.z() + 2 * reach_) / cell_)) + 1;
   bound_.assign(std::size_t(nx_) * ny_ * nz_, RoundDown(reach_));
+  near_triangle_.assign(bound_.size(), -1);
 
   // First each cell takes the distance to its nearest vertex within the reach: not
   // yet a bound (d <= it), but a close one that lets the triangle pass below skip
@@ -63,14 +64,22 @@ DistanceBoundGrid::DistanceBoundGrid(const TriangleMesh& mesh) {
         const double rx = std::sqrt(std::max(0.0, radius_m * radius_m - dz * dz - dy * dy));
         const int i0 = std::max(0, int(std::ceil(centre_index(centre_m.x() - rx, origin_.x()))));
         const int i1 = std::min(nx_ - 1, int(std::floor(centre_index(centre_m.x() + rx, origin_.x()))));
-        float* row = &bound_[(std::size_t(k) * ny_ + j) * nx_];
-        for (int i = i0; i <= i1; ++i) visit(origin_ + cell_ * Vector3(i + 0.5, j + 0.5, k + 0.5), row[i]);
+        const std::size_t row = (std::size_t(k) * ny_ + j) * nx_;
+        for (int i = i0; i <= i1; ++i)
+          visit(origin_ + cell_ * Vector3(i + 0.5, j + 0.5, k + 0.5), bound_[row + i], near_triangle_[row + i]);
       }
     }
   };
-  for (const Vector3& v : mesh.vertices) {
-    for_cells_in_ball(v, reach_, [&](const Vector3& centre, float& g) {
-      g = std::min(g, float((centre - v).norm()));
+  std::vector<std::int32_t> vertex_triangle(mesh.vertex_count(), -1);  // any triangle at each vertex
+  for (std::int32_t t = 0; t < std::int32_t(mesh.triangle_count()); ++t)
+    for (std::int32_t v : mesh.triangles[t])
+      if (vertex_triangle[v] < 0) vertex_triangle[v] = t;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    if (vertex_triangle[v] < 0) continue;  // on no triangle: not part of the surface
+    const Vector3& p_v = mesh.vertices[v];
+    for_cells_in_ball(p_v, reach_, [&](const Vector3& centre, float& g, std::int32_t& near) {
+      const float d = float((centre - p_v).norm());
+      if (d < g) g = d, near = vertex_triangle[v];
     });
   }
   for (std::int32_t t = 0; t < std::int32_t(mesh.triangle_count()); ++t) {
@@ -78,11 +87,11 @@ DistanceBoundGrid::DistanceBoundGrid(const TriangleMesh& mesh) {
     const Vector3 sphere_centre = (a + b + c) / 3;
     const double sphere_radius =
         std::max({(a - sphere_centre).norm(), (b - sphere_centre).norm(), (c - sphere_centre).norm()});
-    for_cells_in_ball(sphere_centre, sphere_radius + reach_, [&](const Vector3& centre, float& g) {
+    for_cells_in_ball(sphere_centre, sphere_radius + reach_, [&](const Vector3& centre, float& g, std::int32_t& near) {
       const double lowest = double(g) + sphere_radius;
       if ((centre - sphere_centre).squaredNorm() >= lowest * lowest) return;
-      const double d = (CalcClosestPointOnTriangle(centre, a, b, c).first - centre).norm();
-      g = std::min(g, RoundDown(d));
+      const float d = RoundDown((CalcClosestPointOnTriangle(centre, a, b, c).first - centre).norm());
+      if (d < g || (d == g && near < 0)) g = d, near = t;
     });
   }
 }
@@ -92,12 +101,12 @@ double DistanceBoundGrid::CalcLowerBound(const Vector3& p) const {
   // Every cell centre bounds d(p); the best of the eight around p is within about
   // half a cell of d wherever d is below the reach.
   const Vector3 cell_index = (p - origin_) / cell_ - Vector3::Constant(0.5);
-  const int i = int(std::floor(cell_index.x())), j = int(std::floor(cell_index.y())),
-            k = int(std::floor(cell_index.z()));
-  if (i < 0 || j < 0 || k < 0 || i + 1 >= nx_ || j + 1 >= ny_ || k + 1 >= nz_) {
+  if (!(cell_index.minCoeff() >= 0 && cell_index.x() < nx_ - 1 && cell_index.y() < ny_ - 1 &&
+        cell_index.z() < nz_ - 1)) {
     // Outside the grid's centres: the distance to the mesh's box.
     return ((p - 0.5 * (box_lo_ + box_hi_)).cwiseAbs() - 0.5 * (box_hi_ - box_lo_)).cwiseMax(0.0).norm();
   }
+  const int i = int(cell_index.x()), j = int(cell_index.y()), k = int(cell_index.z());
   double best = 0.0;
   for (int dk = 0; dk < 2; ++dk)
     for (int dj = 0; dj < 2; ++dj)
@@ -107,6 +116,15 @@ double DistanceBoundGrid::CalcLowerBound(const Vector3& p) const {
         best = std::max(best, g - (p - centre).norm());
       }
   return best;
+}
+
+std::int32_t DistanceBoundGrid::FindNearTriangle(const Vector3& p) const {
+  if (!p.allFinite()) return -1;
+  const Vector3 cell_index = (p - origin_) / cell_;
+  if (!(cell_index.minCoeff() >= 0 && cell_index.x() < nx_ && cell_index.y() < ny_ && cell_index.z() < nz_))
+    return -1;
+  return near_triangle_[(std::size_t(cell_index.z()) * ny_ + std::size_t(cell_index.y())) * nx_ +
+                        std::size_t(cell_index.x())];
 }
 
 }  // namespace kneesim

@@ -274,8 +274,9 @@ bool MeshProximity::IsFaceAnswerFinal(const ClosestPoint& c) const {
 
 ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint,
                                              ProximityCounters* counters) const {
-  if (hint < 0 || hint >= std::int32_t(mesh_.triangle_count()))
-    return FindClosestPointGlobal(p, counters);
+  // No hint: the distance grid's triangle nearest to p's cell is one.
+  if (hint < 0 || hint >= std::int32_t(mesh_.triangle_count())) hint = distance_bound_.FindNearTriangle(p);
+  if (hint < 0) return FindClosestPointGlobal(p, counters);
   if (counters) ++counters->local_queries;
   ClosestPoint best = EvaluateTriangle(p, hint);
   // Near the surface (within local_trust_distance_) a face-interior projection onto

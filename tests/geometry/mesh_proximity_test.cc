@@ -99,7 +99,8 @@ TEST_CASE("Closest point from any hint triangle is the global closest point, on 
       const ClosestPoint global = proximity.FindClosestPointGlobal(p);
       REQUIRE(std::abs(global.signed_distance) == Approx(d).margin(1e-12));
       for (int k = 0; k < 3; ++k) {
-        const ClosestPoint local = proximity.FindClosestPoint(p, any_triangle(rng));
+        // No hint (-1: the distance grid supplies one), or any triangle.
+        const ClosestPoint local = proximity.FindClosestPoint(p, k == 0 ? -1 : any_triangle(rng));
         REQUIRE(std::abs(local.signed_distance) >= d - 1e-12);
         REQUIRE(std::abs(local.signed_distance) <= d + allowed_excess);
         REQUIRE((local.p_MQ - p).norm() == Approx(std::abs(local.signed_distance)).margin(1e-12));

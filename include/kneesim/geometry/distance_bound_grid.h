@@ -14,6 +14,7 @@
 // for the cell c that holds p. Beyond the grid, the distance to the mesh's bounding
 // box bounds d.
 
+#include <cstdint>
 #include <vector>
 
 #include "kneesim/geometry/triangle_mesh.h"
@@ -32,6 +33,10 @@ class DistanceBoundGrid {
   /// diagonal there.
   double CalcLowerBound(const Vector3& p) const;
 
+  /// A triangle near `p`: the one closest to the centre of p's cell, or -1 where
+  /// no triangle is within the reach of it. A warm start for a point that has none.
+  std::int32_t FindNearTriangle(const Vector3& p) const;
+
   double cell_size() const { return cell_; }  ///< m
   double reach() const { return reach_; }     ///< m: stored bounds are capped here
 
@@ -41,6 +46,7 @@ class DistanceBoundGrid {
   double cell_ = 0.0, reach_ = 0.0;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> bound_;  // per cell, rounded down, m
+  std::vector<std::int32_t> near_triangle_;  // per cell, -1 if none within the reach
 };
 
 }  // namespace kneesim

@@ -73,7 +73,8 @@ class MeshProximity {
 
   const TriangleMesh& mesh() const { return mesh_; }
 
-  /// Closest point to `p_MP` (m, frame M). `hint_triangle` < 0 means no hint.
+  /// Closest point to `p_MP` (m, frame M). `hint_triangle` < 0 means no hint: the
+  /// distance grid's triangle nearest to the point's cell is taken instead.
   ClosestPoint FindClosestPoint(const Vector3& p_MP, std::int32_t hint_triangle,
                                 ProximityCounters* counters = nullptr) const;
 
