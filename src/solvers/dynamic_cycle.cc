@@ -76,7 +76,39 @@ void DynamicCycleSolver::SolveCycle(const LoadSeries& loads, KneeState* state,
       state->velocity = KneeVelocity{};
       continue;
     }
-    on_sample(SolveSample(i, loads.samples[i - 1], loads.samples[i], loads.has_moments, state));
+    on_sample(SolveSampleWithCutbacks(i, loads.samples[i - 1], loads.samples[i], loads.has_moments, state));
+  }
+}
+
+SampleResult DynamicCycleSolver::SolveSampleWithCutbacks(int index, const LoadSample& previous,
+                                                         const LoadSample& load, bool has_moments,
+                                                         KneeState* state) const {
+  // An interval whose shooting stalls (the patella snapping through a contact
+  // transition within it: the tendon's end tension jumps as the quadriceps tension
+  // crosses a threshold) is integrated again in 2 or 4 substeps, each shot to its
+  // own interpolated target, with friction committed at each, as the quasi-static
+  // solver's cutbacks do.
+  const KneeState start = *state;
+  try {
+    return SolveSample(index, previous, load, has_moments, state);
+  } catch (const NumericalError& first_failure) {
+    std::string tried;
+    for (int substeps : {2, 4}) {
+      *state = start;
+      try {
+        for (int k = 1; k < substeps; ++k)
+          SolveSample(index, InterpolateLoadSample(previous, load, double(k - 1) / substeps),
+                      InterpolateLoadSample(previous, load, double(k) / substeps), false, state);
+        SampleResult result = SolveSample(
+            index, InterpolateLoadSample(previous, load, double(substeps - 1) / substeps), load, has_moments, state);
+        result.diagnostics.substeps = substeps;
+        return result;
+      } catch (const NumericalError&) {
+        tried += (tried.empty() ? "" : ", ") + std::to_string(substeps);
+      }
+    }
+    *state = start;
+    throw NumericalError(std::string(first_failure.what()) + "; then " + tried + " substeps from the previous sample");
   }
 }
 
@@ -123,11 +155,19 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
     if (report.success) report = integrator.Advance(interval.t1);
     diag.newton_iterations += int(report.nonlinear_iterations);
     ++diag.shooting_passes;
+    double slope = 0.0;
+    if (report.success) {
+      dynamics.SetEndState(integrator.positions(), integrator.velocities());
+      dynamics.CalcEndResidual(&F, &slope);
+      tendon_error = F(KneeEquilibrium::kQuadriceps);
+    }
     if (diagnostic_sink_) {
       std::ostringstream line;
       line << "sample " << index << " pass " << pass << ": quadriceps " << tension1 << " N, IDA " << report.steps
            << " steps, " << report.nonlinear_iterations << " Newton iterations, " << report.error_test_failures
-           << " error-test failures, last step " << report.last_step << " s" << (report.success ? "" : ", FAILED");
+           << " error-test failures, last step " << report.last_step << " s";
+      if (report.success) line << ", tendon error " << tendon_error << " N";
+      else line << ", FAILED";
       diagnostic_sink_(line.str());
     }
     if (!report.success) {
@@ -137,10 +177,6 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
         << " s: " << report.message << " (shooting pass " << pass << ", quadriceps " << tension1 << " N)";
       throw NumericalError(s.str());
     }
-    dynamics.SetEndState(integrator.positions(), integrator.velocities());
-    double slope = 0.0;
-    dynamics.CalcEndResidual(&F, &slope);
-    tendon_error = F(KneeEquilibrium::kQuadriceps);
     if (std::abs(tendon_error) <= p.solver.force_tolerance) break;
     if (pass + 1 >= kMaxShootingPasses || !(slope > 0) || !std::isfinite(slope)) {
       *state = start_state;

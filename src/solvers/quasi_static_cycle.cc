@@ -21,16 +21,6 @@ constexpr double kApproachStep = 1.0 * units::kDegree;
 constexpr double kSeatingRange = 2e-3;
 constexpr int kSeatingSteps = 40;
 
-// The load a fraction s of the way from a to b (time, flexion, forces, moments).
-LoadSample InterpolateLoad(const LoadSample& a, const LoadSample& b, double s) {
-  LoadSample step;
-  step.time = a.time + s * (b.time - a.time);
-  step.flexion = a.flexion + s * (b.flexion - a.flexion);
-  step.f_B_T = a.f_B_T + s * (b.f_B_T - a.f_B_T);
-  step.m_B_T = a.m_B_T + s * (b.m_B_T - a.m_B_T);
-  return step;
-}
-
 // Intrinsic x-y-z Cardan angles of R = Rx(a) Ry(b) Rz(c) (model.md section 8, s = +1).
 Vector3 CalcIntrinsicXyz(const RotationMatrix& R) {
   return Vector3(std::atan2(-R(1, 2), R(2, 2)), std::asin(std::clamp(R(0, 2), -1.0, 1.0)),
@@ -419,7 +409,7 @@ SampleResult QuasiStaticCycleSolver::SolveSampleWithCutbacks(int index, const Lo
       *state = start;
       try {
         for (int k = 1; k < substeps; ++k)
-          SolveSample(index, InterpolateLoad(previous, load, double(k) / substeps), false, state);
+          SolveSample(index, InterpolateLoadSample(previous, load, double(k) / substeps), false, state);
         SampleResult result = SolveSample(index, load, has_moments, state);
         result.diagnostics.substeps = substeps;
         return result;

@@ -22,6 +22,17 @@ struct LoadSample {
   Vector3 m_B_T = Vector3::Zero();
 };
 
+/// The load a fraction s of the way from a to b (time, flexion, forces, moments):
+/// the substeps of a sample that is cut back.
+inline LoadSample InterpolateLoadSample(const LoadSample& a, const LoadSample& b, double s) {
+  LoadSample step;
+  step.time = a.time + s * (b.time - a.time);
+  step.flexion = a.flexion + s * (b.flexion - a.flexion);
+  step.f_B_T = a.f_B_T + s * (b.f_B_T - a.f_B_T);
+  step.m_B_T = a.m_B_T + s * (b.m_B_T - a.m_B_T);
+  return step;
+}
+
 /// A whole activity cycle of loads, with where it came from.
 struct LoadSeries {
   std::string source;       ///< file path, or the name of a built-in cycle

@@ -13,7 +13,12 @@
 // within the solver's force tolerance (from the fourth pass with IDA's tolerance a
 // hundred times tighter: the tendon's end tension carries the integration error).
 // The friction history is committed at every sample, as in the quasi-static mode:
-// within an interval the regularised stick acts from the last sample's contact.
+// within an interval the regularised stick acts from the last sample's contact. An
+// interval whose shooting stalls is integrated again in 2, then 4 substeps, each shot
+// to its interpolated target (`substeps` in results.csv), as the quasi-static
+// solver's cutbacks do: on GC6 the patella snaps through a contact transition near
+// 70 deg, and over a whole interval the tendon's end tension jumps by 9 N as the
+// quadriceps tension crosses 2174 N (measured), so no tension meets the tolerance.
 //
 // Only the compliant contact laws: the augmented Lagrangian's multiplier updates
 // between re-solves of a sample have no counterpart in a time integration.
@@ -35,8 +40,9 @@ class DynamicCycleSolver : public CycleSolver {
   KneeState MakeInitialState() const override;
 
   /// The first sample is solved quasi-statically (the knee at rest), every other one
-  /// by integrating from the one before. Throws NumericalError naming the sample when
-  /// IDA or the shooting fails; `state` is then the last solved sample's.
+  /// by integrating from the one before (in substeps where it must). Throws
+  /// NumericalError naming the sample when IDA or the shooting fails in every
+  /// substepping; `state` is then the last solved sample's.
   void SolveCycle(const LoadSeries& loads, KneeState* state,
                   const std::function<void(const SampleResult&)>& on_sample, int first = 0,
                   int last = -1) const override;
@@ -49,6 +55,9 @@ class DynamicCycleSolver : public CycleSolver {
                            KneeState* state) const;
 
  private:
+  SampleResult SolveSampleWithCutbacks(int index, const LoadSample& previous, const LoadSample& load,
+                                       bool has_moments, KneeState* state) const;
+
   const KneeModel& model_;
   QuasiStaticCycleSolver quasi_static_;
   std::unique_ptr<ImplicitIntegrator> integrator_;
