@@ -14,6 +14,14 @@
 namespace kneesim {
 namespace {
 
+VtkDataArray MakeArray(const char* name, int components = 1, VtkDataArray::Type type = VtkDataArray::Type::kFloat32) {
+  VtkDataArray array;
+  array.name = name;
+  array.components = components;
+  array.type = type;
+  return array;
+}
+
 constexpr double kMm = 1.0 / units::kMillimetre;
 constexpr double kMm2 = kMm * kMm;
 constexpr double kMPa = 1.0 / units::kMegapascal;
@@ -75,8 +83,9 @@ VtkPolyData MakeSurface(const TriangleMesh& mesh_B, const RigidTransform& X_GB, 
   d.points.reserve(n);
   for (const Vector3& p : mesh_B.vertices) d.points.push_back(kMm * (X_GB * p));
   d.triangles = mesh_B.triangles;
-  VtkDataArray pressure{"pressure_MPa"}, gap{"gap_mm"}, contact{"contact", 1, VtkDataArray::Type::kUInt8},
-      force{"force_N", 3}, area_mm2{"area_mm2"};
+  VtkDataArray pressure = MakeArray("pressure_MPa"), gap = MakeArray("gap_mm"),
+               contact = MakeArray("contact", 1, VtkDataArray::Type::kUInt8), force = MakeArray("force_N", 3),
+               area_mm2 = MakeArray("area_mm2");
   for (std::size_t i = 0; i < n; ++i) {
     const double p = area[i] > 0 ? v.normal_force[i] / area[i] : 0.0;
     pressure.values.push_back(p * kMPa);
@@ -128,7 +137,7 @@ std::vector<VtkPolyData> KneeVtkWriter::BuildFrame(const SampleResult& result, c
 
   // Tendons and ligaments: one line each, from the first body's attachment.
   VtkPolyData& tissues = frame[kTissues];
-  VtkDataArray tension{"tension_N"}, tissue{"tissue", 1, VtkDataArray::Type::kInt32};
+  VtkDataArray tension = MakeArray("tension_N"), tissue = MakeArray("tissue", 1, VtkDataArray::Type::kInt32);
   auto add_line = [&](const Vector3& p_GA, const Vector3& p_GB, double tension_N, int code) {
     const auto first = std::int32_t(tissues.points.size());
     tissues.points.push_back(kMm * p_GA);
