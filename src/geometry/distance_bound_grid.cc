@@ -8,9 +8,9 @@
 
 namespace kneesim {
 namespace {
-constexpr double kFinestCell = 1e-3;  // m: about the articular meshes' edge length
+constexpr double kFinestCell = 1.25e-3;  // m: about the articular meshes' edge length
 constexpr double kMaxCells = 2e6;
-constexpr int kReachCells = 3;
+constexpr int kReachCells = 2;
 
 // The float nearest below `d` (a bound must not round up).
 float RoundDown(double d) {

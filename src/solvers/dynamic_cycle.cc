@@ -200,7 +200,7 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
   }
 
   // How far the dynamic state is from static equilibrium, in the quasi-static
-  // solver's tolerance units: the inertial forces M y''.
+  // solver's tolerance units: the inertial and viscous forces M y'' + C y'.
   Eigen::VectorXd u_scale, f_scale;
   KneeEquilibrium equilibrium(model_, state, interval.split1);
   equilibrium.CalcScales(&u_scale, &f_scale);

@@ -58,26 +58,23 @@ std::vector<NamedMesh> TestSurfaces() {
           {"built-in femoral component", GenerateParametricImplant(ParametersForSize(4)).femoral_component.contact_surface_G}};
 }
 
-TEST_CASE("Distance bound grid: never above the distance, and within a cell diagonal of it below the reach",
+TEST_CASE("Distance bound grid: never above the distance, and within a cell diagonal of it up to the reach",
           "[geometry][proximity]") {
   for (const NamedMesh& surface : TestSurfaces()) {
     INFO(surface.name);
     const DistanceBoundGrid grid(surface.mesh);
     const double diagonal = std::sqrt(3.0) * grid.cell_size();
-    int near = 0;
     for (const Vector3& p : RandomPointsAround(surface.mesh, 2 * grid.reach(), 1500, 7)) {
       const double d = BruteForceDistance(surface.mesh, p);
       const double bound = grid.CalcLowerBound(p);
       REQUIRE(bound <= d + 1e-12);
       REQUIRE(bound >= 0.0);
-      if (d + diagonal < grid.reach()) {
-        ++near;
-        // The nearest of the eight surrounding centres is at most half a diagonal
-        // away, and its stored distance at most that much below d(p).
-        REQUIRE(bound >= d - diagonal - 1e-9);
-      }
+      // The nearest of the eight surrounding centres is at most half a diagonal
+      // away, and it stores its own distance capped at the reach, which is at most
+      // half a diagonal below d(p); beyond the grid the box distance is within a
+      // cell of the reach.
+      REQUIRE(bound >= std::min(d, grid.reach()) - diagonal - 1e-9);
     }
-    CHECK(near > 50);  // the claim above was exercised
   }
 }
 

@@ -23,9 +23,12 @@ namespace kneesim {
 
 class DistanceBoundGrid {
  public:
-  /// Grid over `mesh`'s bounding box grown by the reach (three cells); cells are
-  /// 1 mm, coarser for meshes so large that the grid would exceed about 2 million
-  /// cells. Requires a non-empty mesh.
+  /// Grid over `mesh`'s bounding box grown by the reach (two cells); cells are
+  /// 1.25 mm, coarser for meshes so large that the grid would exceed about 2 million
+  /// cells. Requires a non-empty mesh. (Contact culls by the bound where it exceeds
+  /// 1.1 mm, the cut-off and the boundary fade: the reach, less half a cell's
+  /// diagonal, still does; finer or farther-reaching grids cost build time, 0.17 s
+  /// for the built-in femoral component at 1 mm and three cells against 0.07 s.)
   explicit DistanceBoundGrid(const TriangleMesh& mesh);
 
   /// A lower bound on the unsigned distance from `p` to the mesh, m (same frame as
