@@ -187,6 +187,12 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
       state->gap[i] = std::abs(cp.signed_distance);
       return;
     }
+    // In the fade zone the gap is measured to the tangent plane, which the facet
+    // distance does not bound (a node 0.5 mm beyond the rim and 0.05 mm above the
+    // plane is 0.5 mm from the facets). A force needs s < kBoundaryFade and a gap
+    // below the cut-off, so a distance from the facets below their sum: the culling
+    // distance is the facet distance less the fade.
+    state->last_query_distance[i] = cp.signed_distance - kBoundaryFade;
     const double x = s / kBoundaryFade;
     weight = 1 - x * x * (3 - 2 * x);
     if (ctx.with_stiffness && s > 0) {

@@ -219,6 +219,28 @@ TEST_CASE("Culling hides no force: a warm state's evaluations equal a fresh stat
   CHECK(loaded >= 12);  // the path was in contact at both ends
 }
 
+TEST_CASE("Culling hides no force beyond an open boundary: a node over the fade zone that steps below the "
+          "continued plane is pushed",
+          "[mechanics][contact]") {
+  // Nodes 0.5 mm beyond the master patch's edge and 0.05 mm above its plane are
+  // 0.5 mm from the facets, but only 0.05 mm from the plane their gap is measured to.
+  const auto plane = std::make_shared<MeshProximity>(test::MakeSquarePatch(0.01, 10));
+  TriangleMesh nodes = test::MakeSquarePatch(2e-4, 2, 0.0, /*up=*/false);
+  for (Vector3& v : nodes.vertices) v += Vector3(5.5e-3, 0, 0);
+  const MeshContactPair pair(plane, nodes, FoundationLaw(), FrictionLaw{});
+  MeshContactState warm = pair.MakeState();
+  for (double height : {5e-5, -5e-5}) {
+    INFO("height " << height);
+    const RigidTransform X_WB = Pose(Matrix3::Identity(), Vector3(0, 0, height));
+    PairWrench warm_wrench, fresh_wrench;
+    MeshContactState fresh = pair.MakeState();
+    pair.Evaluate(RigidTransform::Identity(), X_WB, &warm, &warm_wrench, false);
+    pair.Evaluate(RigidTransform::Identity(), X_WB, &fresh, &fresh_wrench, false);
+    if (height < 0) REQUIRE(fresh_wrench.wrench(11) > 0.1);  // faded, but pushed up
+    REQUIRE((warm_wrench.wrench - fresh_wrench.wrench).norm() <= 1e-9 * std::max(1.0, fresh_wrench.wrench.norm()));
+  }
+}
+
 TEST_CASE("Contact tangent stiffness matches central finite differences",
           "[mechanics][contact]") {
   // Two set-ups: a finely meshed sphere on a plane of nodes (closest points on faces);
