@@ -1,9 +1,39 @@
 #include "kneesim/solvers/cycle_solver.h"
 
+#include "kneesim/common/error.h"
+
 #include "kneesim/solvers/dynamic_cycle.h"
 #include "kneesim/solvers/quasi_static_cycle.h"
 
 namespace kneesim {
+
+SampleResult SolveWithCutbacks(const LoadSample& previous, const LoadSample& load,
+                               std::initializer_list<int> substep_counts, KneeState* state,
+                               const std::function<SampleResult(const LoadSample& from, const LoadSample& to,
+                                                                bool last)>& solve_step) {
+  const KneeState start = *state;
+  try {
+    return solve_step(previous, load, true);
+  } catch (const NumericalError& first_failure) {
+    std::string tried;
+    for (int substeps : substep_counts) {
+      *state = start;
+      try {
+        for (int k = 1; k < substeps; ++k)
+          solve_step(InterpolateLoadSample(previous, load, double(k - 1) / substeps),
+                     InterpolateLoadSample(previous, load, double(k) / substeps), false);
+        SampleResult result =
+            solve_step(InterpolateLoadSample(previous, load, double(substeps - 1) / substeps), load, true);
+        result.diagnostics.substeps = substeps;
+        return result;
+      } catch (const NumericalError&) {
+        tried += (tried.empty() ? "" : ", ") + std::to_string(substeps);
+      }
+    }
+    *state = start;
+    throw NumericalError(std::string(first_failure.what()) + "; then " + tried + " substeps from the previous sample");
+  }
+}
 
 std::unique_ptr<CycleSolver> MakeCycleSolver(const KneeModel& model) {
   if (model.parameters().dynamics.enabled) return std::make_unique<DynamicCycleSolver>(model);

@@ -88,28 +88,9 @@ SampleResult DynamicCycleSolver::SolveSampleWithCutbacks(int index, const LoadSa
   // crosses a threshold) is integrated again in 2 or 4 substeps, each shot to its
   // own interpolated target, with friction committed at each, as the quasi-static
   // solver's cutbacks do.
-  const KneeState start = *state;
-  try {
-    return SolveSample(index, previous, load, has_moments, state);
-  } catch (const NumericalError& first_failure) {
-    std::string tried;
-    for (int substeps : {2, 4}) {
-      *state = start;
-      try {
-        for (int k = 1; k < substeps; ++k)
-          SolveSample(index, InterpolateLoadSample(previous, load, double(k - 1) / substeps),
-                      InterpolateLoadSample(previous, load, double(k) / substeps), false, state);
-        SampleResult result = SolveSample(
-            index, InterpolateLoadSample(previous, load, double(substeps - 1) / substeps), load, has_moments, state);
-        result.diagnostics.substeps = substeps;
-        return result;
-      } catch (const NumericalError&) {
-        tried += (tried.empty() ? "" : ", ") + std::to_string(substeps);
-      }
-    }
-    *state = start;
-    throw NumericalError(std::string(first_failure.what()) + "; then " + tried + " substeps from the previous sample");
-  }
+  return SolveWithCutbacks(previous, load, {2, 4}, state, [&](const LoadSample& from, const LoadSample& to, bool last) {
+    return SolveSample(index, from, to, last && has_moments, state);
+  });
 }
 
 SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previous, const LoadSample& load,

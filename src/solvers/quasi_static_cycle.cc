@@ -400,26 +400,10 @@ SampleResult QuasiStaticCycleSolver::SolveSampleWithCutbacks(int index, const Lo
   // each), as a finer load series would be: where the femur revolves about C off the
   // posterior condyles' centre, each 0.3 deg of deep flexion moves the contact by tens
   // of micrometres, kilonewtons on the polyethylene.
-  const KneeState start = *state;
-  try {
-    return SolveSample(index, load, has_moments, state);
-  } catch (const NumericalError& first_failure) {
-    std::string tried;
-    for (int substeps : {2, 4, 8}) {
-      *state = start;
-      try {
-        for (int k = 1; k < substeps; ++k)
-          SolveSample(index, InterpolateLoadSample(previous, load, double(k) / substeps), false, state);
-        SampleResult result = SolveSample(index, load, has_moments, state);
-        result.diagnostics.substeps = substeps;
-        return result;
-      } catch (const NumericalError&) {
-        tried += (tried.empty() ? "" : ", ") + std::to_string(substeps);
-      }
-    }
-    *state = start;
-    throw NumericalError(std::string(first_failure.what()) + "; then " + tried + " substeps from the previous sample");
-  }
+  return SolveWithCutbacks(previous, load, {2, 4, 8}, state,
+                           [&](const LoadSample&, const LoadSample& to, bool last) {
+                             return SolveSample(index, to, last && has_moments, state);
+                           });
 }
 
 }  // namespace kneesim
