@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "kneesim/common/error.h"
-#include "kneesim/geometry/mesh_proximity.h"
+#include "kneesim/geometry/triangle_closest_point.h"
 
 namespace kneesim {
 namespace {

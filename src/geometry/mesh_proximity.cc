@@ -20,38 +20,6 @@ constexpr int kMaxWalkSteps = 24;
 constexpr double kNormalFromDirectionMinDistance = 1e-12;
 }  // namespace
 
-std::pair<Vector3, TriangleFeature> CalcClosestPointOnTriangle(const Vector3& p, const Vector3& a,
-                                                               const Vector3& b, const Vector3& c) {
-  // Voronoi-region tests in barycentric form (Ericson 2005, 5.1.5).
-  const Vector3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {a, TriangleFeature::kVertex0};
-  const Vector3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {b, TriangleFeature::kVertex1};
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    return {a + v * ab, TriangleFeature::kEdge0};
-  }
-  const Vector3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {c, TriangleFeature::kVertex2};
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    return {a + w * ac, TriangleFeature::kEdge2};
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return {b + w * (c - b), TriangleFeature::kEdge1};
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  const double v = vb * denom, w = vc * denom;
-  return {a + ab * v + ac * w, TriangleFeature::kFace};
-}
-
 struct MeshProximity::Bvh {
   std::unique_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
 };
@@ -255,6 +223,32 @@ ClosestPoint MeshProximity::EvaluateTriangle(const Vector3& p, std::int32_t t) c
   return result;
 }
 
+std::int32_t MeshProximity::FindBestInRing(const Vector3& p, const ClosestPoint& around_answer) const {
+  // Compared by distance alone; the caller works out the sign and normal of the
+  // winner only.
+  std::int32_t ring_best = around_answer.triangle;
+  TriangleFeature ring_best_feature = around_answer.feature;
+  double ring_best_distance = std::abs(around_answer.signed_distance);
+  const auto& tri = mesh_.triangles[around_answer.triangle];
+  for (int k = 0; k < 3; ++k) {
+    const std::int32_t v = tri[k];
+    for (std::int32_t i = vertex_triangle_offsets_[v]; i < vertex_triangle_offsets_[v + 1]; ++i) {
+      const std::int32_t t = vertex_triangles_[i];
+      if (t == around_answer.triangle) continue;
+      const auto [q, feature] = CalcClosestPointOnTriangle(p, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2));
+      const double distance = (p - q).norm();
+      if (distance < ring_best_distance - 1e-15 ||
+          (distance <= ring_best_distance + 1e-15 && feature == TriangleFeature::kFace &&
+           ring_best_feature != TriangleFeature::kFace)) {
+        ring_best = t;
+        ring_best_feature = feature;
+        ring_best_distance = distance;
+      }
+    }
+  }
+  return ring_best;
+}
+
 bool MeshProximity::IsFaceAnswerFinal(const ClosestPoint& c) const {
   // In front of the surface a face projection is the local answer. Behind it (a
   // penetrating node) a neighbouring face can be closer where the surface is
@@ -294,29 +288,7 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     if (best.feature == TriangleFeature::kFace && IsFaceAnswerFinal(best)) return trusted(best);
     const double best_distance = std::abs(best.signed_distance);
-    // The ring is compared by distance alone; the sign and normal are worked out for
-    // the winner only.
-    std::int32_t ring_best = best.triangle;
-    TriangleFeature ring_best_feature = best.feature;
-    double ring_best_distance = best_distance;
-    const auto& tri = mesh_.triangles[best.triangle];
-    for (int k = 0; k < 3; ++k) {
-      const std::int32_t v = tri[k];
-      for (std::int32_t i = vertex_triangle_offsets_[v]; i < vertex_triangle_offsets_[v + 1]; ++i) {
-        const std::int32_t t = vertex_triangles_[i];
-        if (t == best.triangle) continue;
-        const auto [q, feature] = CalcClosestPointOnTriangle(p, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2));
-        const double cd = (p - q).norm();
-        // Prefer a face-interior answer at equal distance: its normal is exact.
-        if (cd < ring_best_distance - 1e-15 ||
-            (cd <= ring_best_distance + 1e-15 && feature == TriangleFeature::kFace &&
-             ring_best_feature != TriangleFeature::kFace)) {
-          ring_best = t;
-          ring_best_feature = feature;
-          ring_best_distance = cd;
-        }
-      }
-    }
+    const std::int32_t ring_best = FindBestInRing(p, best);
     const ClosestPoint candidate_best = ring_best == best.triangle ? best : EvaluateTriangle(p, ring_best);
     if (counters) ++counters->walk_steps;
     if (candidate_best.triangle == best.triangle) return trusted(best);  // a local minimum over the ring
@@ -361,18 +333,8 @@ ClosestPoint MeshProximity::FindClosestPointGlobal(const Vector3& p, const Close
   // FCL picks one of possibly several equidistant triangles at an edge or vertex;
   // prefer a neighbour whose face interior is as close (exact normal).
   if (best.feature != TriangleFeature::kFace) {
-    const auto& tri = mesh_.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      const std::int32_t v = tri[k];
-      for (std::int32_t i = vertex_triangle_offsets_[v]; i < vertex_triangle_offsets_[v + 1]; ++i) {
-        const ClosestPoint c = EvaluateTriangle(p, vertex_triangles_[i]);
-        if (std::abs(c.signed_distance) < std::abs(best.signed_distance) - 1e-15 ||
-            (std::abs(c.signed_distance) <= std::abs(best.signed_distance) + 1e-15 &&
-             c.feature == TriangleFeature::kFace)) {
-          best = c;
-        }
-      }
-    }
+    const std::int32_t ring_best = FindBestInRing(p, best);
+    if (ring_best != t) best = EvaluateTriangle(p, ring_best);
   }
   return best;
 }

@@ -20,6 +20,13 @@ constexpr double kBoundaryFade = 1e-3;
 // Edge of the cubes that group nodes into clusters for the broad phase (m).
 constexpr double kClusterCell = 4e-3;
 
+// The facet distance (m) beyond which a node with multiplier `lambda` under `law`
+// (this sample's penalty) carries no force, away from an open boundary; beyond one
+// the fade adds kBoundaryFade.
+double CalcCullingCutoff(const NormalContactLaw& law, bool al, double lambda) {
+  return (al ? lambda / law.penalty : 0.0) + kCullingMargin;
+}
+
 }  // namespace
 
 MeshContactPair::MeshContactPair(std::shared_ptr<const MeshProximity> master_A,
@@ -99,10 +106,9 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   ctx.with_stiffness = with_stiffness;
   const RigidTransform& X_AB = ctx.X_AB;
   state->last_X_AB = X_AB;
-  // No node reaches farther out than this (m): its multiplier's share, the culling
-  // margin, the fade beyond an open boundary.
-  const double reach =
-      (ctx.al ? state->max_multiplier / ctx.normal_law.penalty : 0.0) + kCullingMargin + kBoundaryFade;
+  // No node reaches farther out than this (m): the largest multiplier's cut-off and
+  // the fade beyond an open boundary.
+  const double reach = CalcCullingCutoff(ctx.normal_law, ctx.al, state->max_multiplier) + kBoundaryFade;
 
   for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
     const Vector3 centre_A = X_AB * cluster_centre_B_[c];
@@ -134,7 +140,7 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
 
   // Culling: a node known to be outside by more than its cut-off stays outside
   // while it has moved less than the difference.
-  const double cutoff = (ctx.al ? state->multiplier[i] / ctx.normal_law.penalty : 0.0) + kCullingMargin;
+  const double cutoff = CalcCullingCutoff(ctx.normal_law, ctx.al, state->multiplier[i]);
   if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff) {
     const double moved = (y - state->last_query_y_A[i]).norm();
     if (moved < state->last_query_distance[i] - cutoff) {

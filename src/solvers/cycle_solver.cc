@@ -10,10 +10,10 @@ namespace kneesim {
 SampleResult SolveWithCutbacks(const LoadSample& previous, const LoadSample& load,
                                std::initializer_list<int> substep_counts, KneeState* state,
                                const std::function<SampleResult(const LoadSample& from, const LoadSample& to,
-                                                                bool last)>& solve_step) {
+                                                                bool last, const KneeState* start)>& solve_step) {
   const KneeState start = *state;
   try {
-    return solve_step(previous, load, true);
+    return solve_step(previous, load, true, &start);
   } catch (const NumericalError& first_failure) {
     std::string tried;
     for (int substeps : substep_counts) {
@@ -21,9 +21,9 @@ SampleResult SolveWithCutbacks(const LoadSample& previous, const LoadSample& loa
       try {
         for (int k = 1; k < substeps; ++k)
           solve_step(InterpolateLoadSample(previous, load, double(k - 1) / substeps),
-                     InterpolateLoadSample(previous, load, double(k) / substeps), false);
-        SampleResult result =
-            solve_step(InterpolateLoadSample(previous, load, double(substeps - 1) / substeps), load, true);
+                     InterpolateLoadSample(previous, load, double(k) / substeps), false, k == 1 ? &start : nullptr);
+        SampleResult result = solve_step(InterpolateLoadSample(previous, load, double(substeps - 1) / substeps),
+                                          load, true, substeps == 1 ? &start : nullptr);
         result.diagnostics.substeps = substeps;
         return result;
       } catch (const NumericalError&) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "kneesim/common/error.h"
@@ -88,13 +89,15 @@ SampleResult DynamicCycleSolver::SolveSampleWithCutbacks(int index, const LoadSa
   // crosses a threshold) is integrated again in 2 or 4 substeps, each shot to its
   // own interpolated target, with friction committed at each, as the quasi-static
   // solver's cutbacks do.
-  return SolveWithCutbacks(previous, load, {2, 4}, state, [&](const LoadSample& from, const LoadSample& to, bool last) {
-    return SolveSample(index, from, to, last && has_moments, state);
-  });
+  return SolveWithCutbacks(previous, load, {2, 4}, state,
+                           [&](const LoadSample& from, const LoadSample& to, bool last, const KneeState* start) {
+                             return SolveSample(index, from, to, last && has_moments, state, start);
+                           });
 }
 
 SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previous, const LoadSample& load,
-                                             bool has_moments, KneeState* state) const {
+                                             bool has_moments, KneeState* state,
+                                             const KneeState* state_copy) const {
   const auto start = std::chrono::steady_clock::now();
   const KneeParameters& p = model_.parameters();
   if (!(load.time > previous.time)) {
@@ -103,7 +106,10 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
       << previous.time << " s";
     throw NumericalError(s.str());
   }
-  const KneeState start_state = *state;
+  // Each shooting pass starts from the interval's start state.
+  std::optional<KneeState> own_copy;
+  if (!state_copy) state_copy = &own_copy.emplace(*state);
+  const KneeState& start_state = *state_copy;
   const KneeConfiguration& q_last = start_state.q;
 
   KneeInterval interval;

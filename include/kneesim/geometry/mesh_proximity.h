@@ -22,20 +22,10 @@
 #include <vector>
 
 #include "kneesim/geometry/distance_bound_grid.h"
+#include "kneesim/geometry/triangle_closest_point.h"
 #include "kneesim/geometry/triangle_mesh.h"
 
 namespace kneesim {
-
-/// Which part of a triangle the closest point lies on.
-enum class TriangleFeature : std::uint8_t {
-  kFace,     ///< interior
-  kEdge0,    ///< edge v0-v1
-  kEdge1,    ///< edge v1-v2
-  kEdge2,    ///< edge v2-v0
-  kVertex0,
-  kVertex1,
-  kVertex2,
-};
 
 /// Result of a closest-point query, in the mesh's frame (M).
 struct ClosestPoint {
@@ -55,11 +45,6 @@ struct ProximityCounters {
   std::int64_t walk_steps = 0;
   std::int64_t global_queries = 0;
 };
-
-/// Closest point from `p` to triangle (a, b, c) and the feature it lies on
-/// (Ericson, Real-Time Collision Detection, 5.1.5).
-std::pair<Vector3, TriangleFeature> CalcClosestPointOnTriangle(const Vector3& p, const Vector3& a,
-                                                               const Vector3& b, const Vector3& c);
 
 /// An immutable proximity structure over one mesh (the model side). Thread-safe
 /// for concurrent queries; counters are per caller.
@@ -124,6 +109,10 @@ class MeshProximity {
  private:
   ClosestPoint EvaluateTriangle(const Vector3& p_MP, std::int32_t triangle) const;
   bool IsFaceAnswerFinal(const ClosestPoint& face_answer) const;
+  /// The closest triangle to `p_MP` among `around` and the triangles sharing a vertex
+  /// with it, by unsigned distance; at equal distance a face-interior answer wins
+  /// (its normal is exact). `around_answer` is `around`'s own answer.
+  std::int32_t FindBestInRing(const Vector3& p_MP, const ClosestPoint& around_answer) const;
   /// The global query, given a `candidate` answer (nullable) that bounds the distance.
   ClosestPoint FindClosestPointGlobal(const Vector3& p_MP, const ClosestPoint* candidate,
                                       ProximityCounters* counters) const;

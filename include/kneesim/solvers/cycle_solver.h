@@ -40,8 +40,10 @@ class CycleSolver {
   std::function<void(const std::string&)> diagnostic_sink_;
 };
 
-/// Solves one sample step from `previous` to `load` by `solve_step(from, to, last)`
-/// (`last`: the step ends at `load`), and where that throws NumericalError, again in
+/// Solves one sample step from `previous` to `load` by `solve_step(from, to, last,
+/// start)` (`last`: the step ends at `load`; `start`: a copy of the state the step
+/// starts from, which the step may restore from, or null), and where that throws
+/// NumericalError, again in
 /// each of `substep_counts` interpolated substeps from the state before it, as a finer
 /// load series would be (friction and the split's lags committed at each substep).
 /// The result is the last substep's, with diagnostics.substeps set. If every
@@ -50,7 +52,7 @@ class CycleSolver {
 SampleResult SolveWithCutbacks(const LoadSample& previous, const LoadSample& load,
                                std::initializer_list<int> substep_counts, KneeState* state,
                                const std::function<SampleResult(const LoadSample& from, const LoadSample& to,
-                                                                bool last)>& solve_step);
+                                                                bool last, const KneeState* start)>& solve_step);
 
 /// The solver the model's parameters ask for (dynamics.mode): QuasiStaticCycleSolver
 /// or DynamicCycleSolver. Throws InputError for a combination the dynamic mode does not
