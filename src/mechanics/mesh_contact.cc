@@ -21,10 +21,10 @@ constexpr double kBoundaryFade = 1e-3;
 constexpr double kClusterCell = 4e-3;
 
 // The facet distance (m) beyond which a node with multiplier `lambda` under `law`
-// (this sample's penalty) carries no force, away from an open boundary; beyond one
-// the fade adds kBoundaryFade.
-double CalcCullingCutoff(const NormalContactLaw& law, bool al, double lambda) {
-  return (al ? lambda / law.penalty : 0.0) + kCullingMargin;
+// (this sample's penalty) carries no force, away from an open boundary (beyond one
+// the fade adds kBoundaryFade): the law's reach, with its onset band, and the margin.
+double CalcCullingCutoff(const NormalContactLaw& law, double lambda) {
+  return law.CalcPressureReach(lambda) + kCullingMargin;
 }
 
 }  // namespace
@@ -99,7 +99,6 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   ctx.R_WA = X_WA.linear();
   ctx.o_A = X_WA.translation();
   ctx.o_B = X_WB.translation();
-  ctx.al = normal_law_.kind == ContactLawKind::kAugmentedLagrangian;
   ctx.normal_law = normal_law_;
   ctx.normal_law.penalty *= state->penalty_scale;
   ctx.friction = state->has_committed && friction_law_.coefficient > 0;
@@ -108,7 +107,7 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   state->last_X_AB = X_AB;
   // No node reaches farther out than this (m): the largest multiplier's cut-off and
   // the fade beyond an open boundary.
-  const double reach = CalcCullingCutoff(ctx.normal_law, ctx.al, state->max_multiplier) + kBoundaryFade;
+  const double reach = CalcCullingCutoff(ctx.normal_law, state->max_multiplier) + kBoundaryFade;
 
   for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
     const Vector3 centre_A = X_AB * cluster_centre_B_[c];
@@ -140,7 +139,7 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
 
   // Culling: a node known to be outside by more than its cut-off stays outside
   // while it has moved less than the difference.
-  const double cutoff = CalcCullingCutoff(ctx.normal_law, ctx.al, state->multiplier[i]);
+  const double cutoff = CalcCullingCutoff(ctx.normal_law, state->multiplier[i]);
   if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff) {
     const double moved = (y - state->last_query_y_A[i]).norm();
     if (moved < state->last_query_distance[i] - cutoff) {

@@ -241,6 +241,32 @@ TEST_CASE("Culling hides no force beyond an open boundary: a node over the fade 
   }
 }
 
+TEST_CASE("Culling hides no force within the contact law's onset band: a node pressed at a gap of 0.2 mm "
+          "by a 0.6 mm band is evaluated",
+          "[mechanics][contact]") {
+  // With the onset band x_s the law carries pressure up to a gap x_s / (2 k); here
+  // 0.3 mm, beyond the culling margin. A node culled at 0.5 mm that moves to 0.2 mm
+  // must be queried again (the cut-off includes the band).
+  NormalContactLaw law = FoundationLaw();
+  law.onset_pressure = 6e-4 * law.foundation_stiffness;
+  REQUIRE(law.CalcPressureReach(0.0) == Approx(3e-4));
+  REQUIRE(law.CalcPressure(-2e-4, 0.0).pressure > 0);
+  REQUIRE(law.CalcPressure(-3.01e-4, 0.0).pressure == 0);
+  const auto plane = std::make_shared<MeshProximity>(test::MakeSquarePatch(0.01, 10));
+  const MeshContactPair pair(plane, test::MakeSquarePatch(2e-3, 2, 0.0, /*up=*/false), law, FrictionLaw{});
+  MeshContactState warm = pair.MakeState();
+  for (double height : {5e-4, 2e-4}) {
+    INFO("height " << height);
+    const RigidTransform X_WB = Pose(Matrix3::Identity(), Vector3(1.3e-4, 0.7e-4, height));
+    PairWrench warm_wrench, fresh_wrench;
+    MeshContactState fresh = pair.MakeState();
+    pair.Evaluate(RigidTransform::Identity(), X_WB, &warm, &warm_wrench, false);
+    pair.Evaluate(RigidTransform::Identity(), X_WB, &fresh, &fresh_wrench, false);
+    if (height < 3e-4) REQUIRE(fresh_wrench.wrench(11) > 0);  // pushed up within the band
+    REQUIRE((warm_wrench.wrench - fresh_wrench.wrench).norm() <= 1e-9 * std::max(1.0, fresh_wrench.wrench.norm()));
+  }
+}
+
 TEST_CASE("Contact tangent stiffness matches central finite differences",
           "[mechanics][contact]") {
   // Two set-ups: a finely meshed sphere on a plane of nodes (closest points on faces);

@@ -81,6 +81,11 @@ struct NormalContactLaw {
   /// used by the augmented Lagrangian only).
   PressureAndSlope CalcPressure(double delta, double lambda) const;
 
+  /// The largest gap (m, -delta) at which CalcPressure can be positive for a node with
+  /// multiplier `lambda`: the law's argument must exceed -x_s/2, so the gap must be
+  /// below (lambda + x_s/2) / k_pen, or x_s / (2 k) for the foundations.
+  double CalcPressureReach(double lambda) const;
+
   /// Throws InputError naming `source` if a parameter of the chosen law is invalid.
   void Validate(const std::string& source) const;
 };

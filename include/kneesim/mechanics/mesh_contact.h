@@ -120,7 +120,7 @@ class MeshContactPair {
     RigidTransform X_WA, X_AB;
     Matrix3 R_WA;
     Vector3 o_A, o_B;
-    bool al = false, friction = false, with_stiffness = false;
+    bool friction = false, with_stiffness = false;
     NormalContactLaw normal_law;  // with this sample's penalty
   };
   void EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const;
