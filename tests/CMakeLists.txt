@@ -23,6 +23,7 @@ add_executable(kneesim_tests
   mechanics/cable_wrap_test.cc
   model/knee_equilibrium_test.cc
   model/knee_dynamics_test.cc
+  solvers/cycle_solver_test.cc
   solvers/quasi_static_cycle_test.cc
   geometry/mesh_io_test.cc
   geometry/mesh_validation_test.cc
