@@ -18,6 +18,8 @@ constexpr int kMaxWalkSteps = 24;
 // Query points closer to the surface than this (m) take the pseudonormal as normal:
 // the direction Q->P is undefined at zero distance.
 constexpr double kNormalFromDirectionMinDistance = 1e-12;
+// m: far above the rounding of millimetre-sized distances, far below any mesh feature.
+constexpr double kRingPruneSlack = 1e-12;
 }  // namespace
 
 struct MeshProximity::Bvh {
@@ -92,6 +94,16 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), di
     for (int k = 0; k < 3; ++k)
       longest_edge = std::max(longest_edge, (mesh_.vertex(t, (k + 1) % 3) - mesh_.vertex(t, k)).norm());
   local_trust_distance_ = 2.0 * longest_edge;
+
+  triangle_centres_.resize(nt);
+  triangle_radii_.resize(nt);
+  for (std::int32_t t = 0; t < nt; ++t) {
+    const Vector3 centre = (mesh_.vertex(t, 0) + mesh_.vertex(t, 1) + mesh_.vertex(t, 2)) / 3.0;
+    double radius = 0.0;
+    for (int k = 0; k < 3; ++k) radius = std::max(radius, (mesh_.vertex(t, k) - centre).norm());
+    triangle_centres_[t] = centre;
+    triangle_radii_[t] = radius * (1 + 1e-12);  // rounded up: it must bound
+  }
 
   // FCL bounding-volume hierarchy for global queries.
   bvh_ = std::make_unique<Bvh>();
@@ -235,6 +247,10 @@ std::int32_t MeshProximity::FindBestInRing(const Vector3& p, const ClosestPoint&
     for (std::int32_t i = vertex_triangle_offsets_[v]; i < vertex_triangle_offsets_[v + 1]; ++i) {
       const std::int32_t t = vertex_triangles_[i];
       if (t == around_answer.triangle) continue;
+      // The triangle is no closer than its sphere: beyond the best so far plus the
+      // tie tolerance it can neither win nor tie (the slack covers rounding).
+      const double reach = ring_best_distance + triangle_radii_[t] + kRingPruneSlack;
+      if ((p - triangle_centres_[t]).squaredNorm() > reach * reach) continue;
       const auto [q, feature] = CalcClosestPointOnTriangle(p, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2));
       const double distance = (p - q).norm();
       if (distance < ring_best_distance - 1e-15 ||

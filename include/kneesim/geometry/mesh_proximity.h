@@ -128,6 +128,10 @@ class MeshProximity {
   std::vector<bool> vertex_is_boundary_;
   std::vector<std::int32_t> vertex_triangle_offsets_;       // CSR: vertex -> triangles
   std::vector<std::int32_t> vertex_triangles_;
+  // Per triangle: a bounding sphere (centroid, radius, m), which lets the ring scan
+  // skip the triangles that cannot be as close as its best so far.
+  std::vector<Vector3> triangle_centres_;
+  std::vector<double> triangle_radii_;
   struct Bvh;
   std::unique_ptr<Bvh> bvh_;
 };
