@@ -81,8 +81,13 @@ void Run(const RunOptions& o) {
                     s.moment_rmse_Nm(axis), s.moment_correlation(axis));
     }
   }
+  if (!outcome.comparison.empty()) {
+    std::cout << "\n" << FormatComparisonTable("Against the published values (validation.md):", outcome.comparison)
+              << "\n";
+  }
   std::cout << "  results: " << (request.output_dir / "results.csv").string() << ", "
-            << (request.output_dir / "summary.json").string() << "\n";
+            << (request.output_dir / "summary.json").string()
+            << (outcome.comparison.empty() ? "" : ", " + (request.output_dir / "validation.md").string()) << "\n";
   // An incomplete run is plotted too (marked so): its samples are worth a look.
   if (o.plot) PlotFolder(request.output_dir.string());
   if (!outcome.complete) {

@@ -53,6 +53,7 @@ add_library(kneesim
   # output: results tables, summaries
   output/results_table.cc
   output/run_summary.cc
+  output/published_comparison.cc
   output/vtk_polydata.cc
   output/knee_vtk_writer.cc
   output/results_csv_reader.cc

@@ -8,6 +8,7 @@
 
 #include "kneesim/common/error.h"
 #include "kneesim/common/hash.h"
+#include "kneesim/common/units.h"
 #include "kneesim/config/configuration.h"
 #include "kneesim/config/parameter_registry.h"
 #include "kneesim/model/knee_model.h"
@@ -139,6 +140,14 @@ RunOutcome RunSimulation(const RunRequest& request) {
   outcome.samples_solved = int(results.size());
   outcome.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.summary = CalcRunSummary(results);
+  if (const PublishedActivity* published = FindPublishedActivity(request.activity); published && !results.empty()) {
+    outcome.comparison = CompareWithPublished(*published, results, outcome.summary, units::kReferenceBodyWeight);
+    std::string title = "# kneesim " + request.activity + " on " + request.implant.name +
+                        " against the published values (BW = 981 N; sources in reference-values.md)";
+    if (!outcome.complete)
+      title += "\n\nINCOMPLETE: " + std::to_string(results.size()) + " of " + std::to_string(total) + " samples";
+    WriteFileAtomically(request.output_dir / "validation.md", FormatComparisonTable(title, outcome.comparison));
+  }
 
   summary_json["complete"] = outcome.complete;
   if (!outcome.complete) summary_json["error"] = outcome.error;

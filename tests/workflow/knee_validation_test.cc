@@ -8,6 +8,7 @@
 // Columbus UC is not available) and are checked against the published and in-vivo
 // bands with CHECK_NOFAIL: a disagreement is reported in the output, not hidden, and
 // stated in the README's "Known problems".
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,24 +26,13 @@
 #include "kneesim/loads/load_series_reader.h"
 #include "kneesim/math/rotation.h"
 #include "kneesim/model/knee_model.h"
+#include "kneesim/output/published_comparison.h"
 #include "kneesim/output/run_summary.h"
 #include "kneesim/solvers/cycle_solver.h"
 #include "../test_support.h"
 
 namespace kneesim {
 namespace {
-
-constexpr double kBodyWeight = 981.0;  // N, reference-values.md
-
-struct Published {
-  const char* activity;
-  double pf_force_N;
-  double pf_flexion_deg;
-  const char* pf_direction;  // "" if not published
-};
-// reference-values.md, "The published Ansys model".
-const Published kPublished[] = {{"knee_bend", 2563, 91.4, "up"}, {"sit_down", 2600, 84.2, ""},
-                                {"stand_up", 2872, 86.1, ""}};
 
 // Deepest point of any quadriceps line's free segment (from the patella to where it
 // meets the wrap, or to its origin) behind the femoral articular surface, m; 0 if
@@ -86,19 +76,6 @@ CycleRun RunCycle(const ImplantDescription& implant, const std::string& activity
   return run;
 }
 
-// Medial + lateral tibial force at the downward sample nearest `flexion_deg`.
-double TibialForceGoingDown(const std::vector<SampleResult>& results, int deepest, double flexion_deg) {
-  double best = std::numeric_limits<double>::infinity(), force = 0.0;
-  for (int i = 0; i <= deepest; ++i) {
-    const double d = std::abs(results[i].flexion / units::kDegree - flexion_deg);
-    if (d < best) {
-      best = d;
-      force = results[i].forces.tibial_regions[0].normal_force + results[i].forces.tibial_regions[1].normal_force;
-    }
-  }
-  return force;
-}
-
 // A band check that reports, and does not fail the test (see the file comment).
 void ReportBand(const char* what, double value, double low, double high) {
   const bool inside = value >= low && value <= high;
@@ -106,60 +83,49 @@ void ReportBand(const char* what, double value, double low, double high) {
   CHECK_NOFAIL(inside);
 }
 
-// Runs one activity on `implant`, prints its rows of the table, and checks the hard
+// Runs one shipped activity (the load file's name: knee_bend, ...) on `implant`,
+// prints its validation table (the one `kneesim run` writes), and checks the hard
 // claims; bands are reported.
-void ValidateActivity(const ImplantDescription& implant, const Published& ref) {
-  {
-    const CycleRun run = RunCycle(implant, ref.activity);
-    const std::vector<SampleResult>& results = run.results;
-    REQUIRE(results.size() == 601);  // every sample converged
-    // The quadriceps' line of action stays outside the femur, to within 0.5 mm (half
-    // the 1 mm mesh: the wrap's radius comes from the mesh's vertices). Straight lines
-    // to the origins passed 12 mm behind the trochlea at deep flexion.
-    std::printf("| %s | quadriceps line behind the femoral surface | %.2f mm (deepest) | | |\n", ref.activity,
-                run.deepest_quadriceps_penetration / units::kMillimetre);
-    CHECK(run.deepest_quadriceps_penetration < 0.5e-3);
-    const RunSummary s = CalcRunSummary(results);
-    const double pf_bw = s.pf_force_N.value / kBodyWeight;
-    const double pf_deg = s.pf_force_N.flexion / units::kDegree;
-    std::printf("| %s | peak PF force | %.2f BW at %.1f deg (%s) | %.2f BW at %.1f deg%s%s | 2.6-3.7 BW (squat) |\n",
-                ref.activity, pf_bw, pf_deg, s.pf_force_N.direction.c_str(), ref.pf_force_N / kBodyWeight,
-                ref.pf_flexion_deg, *ref.pf_direction ? ", " : "", ref.pf_direction);
-    std::printf("| %s | medial share at peak tibial force | %.1f %% (%.0f N at %.1f deg) | 40 %% | 42 +- 8 %% |\n",
-                ref.activity, 100 * s.medial_share_at_peak_total, s.total_tibial_force_N.value,
-                s.total_tibial_force_N.flexion / units::kDegree);
-    std::printf("| %s | max femoral AP translation | %.1f mm at %.1f deg | 16 mm at 98.1 deg (knee bend) | |\n",
-                ref.activity, s.femoral_ap_mm.value, s.femoral_ap_mm.flexion / units::kDegree);
-    std::printf("| %s | max tibial rotation | %.1f deg at %.1f deg | 8 deg at 93.6 deg (knee bend) | |\n",
-                ref.activity, s.tibial_rotation_deg.value, s.tibial_rotation_deg.flexion / units::kDegree);
-    std::printf("| %s | contact-force mismatch to F^B | max %.1f N, mean %.2f N | | |\n", ref.activity,
-                s.max_mismatch_N, s.mean_mismatch_N);
-    if (std::string(ref.activity) == "knee_bend") {
-      const double published[4][2] = {{30, 1477}, {60, 2260}, {75, 2700}, {90, 3073}};
-      for (const auto& p : published) {
-        const double f = TibialForceGoingDown(results, s.deepest_sample, p[0]);
-        std::printf("| knee_bend | medial + lateral tibial force going down at %.0f deg | %.0f N | %.0f N | |\n",
-                    p[0], f, p[1]);
-        ReportBand("knee_bend tibial force / published", f / p[1], 0.85, 1.15);
-      }
-    }
+void ValidateActivity(const ImplantDescription& implant, const std::string& activity_file) {
+  std::string activity = activity_file;
+  std::replace(activity.begin(), activity.end(), '_', '-');
+  const PublishedActivity* ref = FindPublishedActivity(activity);
+  REQUIRE(ref != nullptr);
+  const CycleRun run = RunCycle(implant, activity_file);
+  const std::vector<SampleResult>& results = run.results;
+  REQUIRE(results.size() == 601);  // every sample converged
+  const RunSummary s = CalcRunSummary(results);
+  const std::vector<ComparisonRow> rows = CompareWithPublished(*ref, results, s, units::kReferenceBodyWeight);
+  std::printf("\n%s", FormatComparisonTable("kneesim validation: " + activity + " on " + implant.name +
+                                               " (default parameters, BW = 981 N)",
+                                           rows)
+                          .c_str());
+  // The quadriceps' line of action stays outside the femur, to within 0.5 mm (half
+  // the 1 mm mesh: the wrap's radius comes from the mesh's vertices). Straight lines
+  // to the origins passed 12 mm behind the trochlea at deep flexion.
+  std::printf("| quadriceps line behind the femoral surface | %.2f mm (deepest) | | | |\n",
+              run.deepest_quadriceps_penetration / units::kMillimetre);
+  CHECK(run.deepest_quadriceps_penetration < 0.5e-3);
 
-    // Hard claims.
-    double peak_load = 0.0;
-    for (const SampleResult& r : results) peak_load = std::max(peak_load, r.f_B.norm());
-    CHECK(s.max_mismatch_N < 0.01 * peak_load);  // the one-sample lag balances F^B to 1 %
-    CHECK(std::abs(pf_deg - ref.pf_flexion_deg) < 10.0);
-    if (*ref.pf_direction) CHECK(s.pf_force_N.direction == ref.pf_direction);
+  // Hard claims.
+  double peak_load = 0.0;
+  for (const SampleResult& r : results) peak_load = std::max(peak_load, r.f_B.norm());
+  CHECK(s.max_mismatch_N < 0.01 * peak_load);  // the one-sample lag balances F^B to 1 %
+  const double pf_deg = s.pf_force_N.flexion / units::kDegree;
+  CHECK(std::abs(pf_deg - ref->pf_flexion_deg) < 10.0);
+  if (*ref->pf_direction) CHECK(s.pf_force_N.direction == ref->pf_direction);
 
-    // Bands (reported, see the file comment).
-    ReportBand((std::string(ref.activity) + " peak PF force (BW)").c_str(), pf_bw, 2.6, 3.7);
-    ReportBand((std::string(ref.activity) + " medial share").c_str(), s.medial_share_at_peak_total, 0.34, 0.50);
+  // Bands (reported, see the file comment): the sources' bands of the table, and
+  // the published tibial force sums to 15 %.
+  for (const ComparisonRow& row : rows) {
+    if (row.has_band) ReportBand((activity + " " + row.quantity).c_str(), row.value, row.band_low, row.band_high);
   }
-}
-
-void PrintTableHeader(const std::string& implant) {
-  std::printf("\nkneesim validation, implant %s, default parameters (BW = 981 N)\n", implant.c_str());
-  std::printf("| activity | quantity | kneesim | published model | in vivo |\n|---|---|---|---|---|\n");
+  if (ref->has_knee_bend_figures) {
+    for (const auto& [flexion_deg, force_N] : PublishedKneeBend::kTibialForceGoingDown) {
+      const double f = FindTibialForceGoingDown(results, s.deepest_sample, flexion_deg);
+      ReportBand("knee_bend tibial force / published", f / force_N, 0.85, 1.15);
+    }
+  }
 }
 
 // Root-mean-square difference of two moment curves over the cycle, relative to the
@@ -209,16 +175,14 @@ TEST_CASE("Validation: knee bend, sit down and stand up on the built-in implant 
           "[validation][workflow]") {
   const ImplantDescription implant = ReadImplantDescription(std::filesystem::path(KNEESIM_SOURCE_DIR) / "meshes" /
                                                             "kneesim-uc-size4" / "implant.toml");
-  PrintTableHeader(implant.name);
-  for (const Published& ref : kPublished) ValidateActivity(implant, ref);
+  for (const char* activity : {"knee_bend", "sit_down", "stand_up"}) ValidateActivity(implant, activity);
 }
 
 TEST_CASE("Validation: knee bend on the Grand Challenge 6 implant against the published values",
           "[validation][workflow][gc6]") {
   KNEESIM_REQUIRE_GC6_OR_SKIP();
   const ImplantDescription implant = LoadGc6DmImplant(test::Gc6Dir());
-  PrintTableHeader(implant.name);
-  ValidateActivity(implant, kPublished[0]);
+  ValidateActivity(implant, "knee_bend");
 }
 
 // The published model's rigid and elastoplastic inserts gave tibial moment curves

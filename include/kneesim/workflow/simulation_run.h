@@ -11,6 +11,7 @@
 #include "kneesim/implant/implant_description.h"
 #include "kneesim/loads/load_series.h"
 #include "kneesim/model/knee_parameters.h"
+#include "kneesim/output/published_comparison.h"
 #include "kneesim/output/run_summary.h"
 
 namespace kneesim {
@@ -55,6 +56,9 @@ struct RunOutcome {
   /// The first sample this process solved: 0, or where a resumed run went on.
   int first_sample_solved = 0;
   RunSummary summary;
+  /// For the shipped activities: the validation table against the published values
+  /// (also written to output_dir/validation.md); empty for another load series.
+  std::vector<ComparisonRow> comparison;
 };
 
 /// Runs the quasi-static cycle and writes the results folder. Never throws for a
