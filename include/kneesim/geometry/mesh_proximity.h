@@ -109,9 +109,9 @@ class MeshProximity {
  private:
   ClosestPoint EvaluateTriangle(const Vector3& p_MP, std::int32_t triangle) const;
   bool IsFaceAnswerFinal(const ClosestPoint& face_answer) const;
-  /// The closest triangle to `p_MP` among `around` and the triangles sharing a vertex
-  /// with it, by unsigned distance; at equal distance a face-interior answer wins
-  /// (its normal is exact). `around_answer` is `around`'s own answer.
+  /// The closest triangle to `p_MP` among `around_answer`'s triangle and those sharing
+  /// a vertex with it, by unsigned distance; at equal distance a face-interior answer
+  /// wins (its normal is exact).
   std::int32_t FindBestInRing(const Vector3& p_MP, const ClosestPoint& around_answer) const;
   /// The global query, given a `candidate` answer (nullable) that bounds the distance.
   ClosestPoint FindClosestPointGlobal(const Vector3& p_MP, const ClosestPoint* candidate,
