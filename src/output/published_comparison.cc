@@ -145,6 +145,22 @@ std::vector<ComparisonRow> CompareWithPublished(const PublishedActivity& publish
   return rows;
 }
 
+nlohmann::json ToJson(const std::vector<ComparisonRow>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ComparisonRow& r : rows) {
+    nlohmann::json row = {{"quantity", r.quantity}, {"kneesim", r.kneesim}};
+    if (!r.published_model.empty()) row["published_model"] = r.published_model;
+    if (!r.in_vivo.empty()) row["in_vivo"] = r.in_vivo;
+    if (r.has_band) {
+      row["band"] = {r.band_low, r.band_high};
+      row["value"] = r.value;
+      row["inside"] = r.IsInside();
+    }
+    out.push_back(row);
+  }
+  return out;
+}
+
 std::string FormatComparisonTable(const std::string& title, const std::vector<ComparisonRow>& rows) {
   std::ostringstream out;
   out << title << "\n\n| quantity | kneesim | published model | in vivo | band |\n|---|---|---|---|---|\n";

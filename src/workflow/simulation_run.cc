@@ -158,6 +158,7 @@ RunOutcome RunSimulation(const RunRequest& request) {
   for (const SampleResult& r : results) slowest_sample_s = std::max(slowest_sample_s, r.diagnostics.wall_time);
   summary_json["slowest_sample_s"] = slowest_sample_s;
   summary_json["results"] = ToJson(outcome.summary);
+  if (!outcome.comparison.empty()) summary_json["validation"] = ToJson(outcome.comparison);
   WriteFileAtomically(summary_path, summary_json.dump(2) + "\n");
   // Only after summary.json says complete: a run killed in between still resumes.
   if (outcome.complete) std::filesystem::remove(checkpoint_path, error);

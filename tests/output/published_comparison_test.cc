@@ -73,6 +73,14 @@ TEST_CASE("Comparison: medial loading is an adduction (negative frontal) moment 
   CHECK_FALSE(FindRow(rows, "frontal").IsInside());
   CHECK_FALSE(FindRow(rows, "peak patello-femoral").IsInside());
   CHECK(FormatComparisonTable("t", rows).find("| OUTSIDE |") != std::string::npos);
+  // summary.json carries the same verdicts.
+  const nlohmann::json json = ToJson(rows);
+  REQUIRE(json.size() == rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    INFO(rows[k].quantity);
+    CHECK(json[k].contains("inside") == rows[k].has_band);
+    if (rows[k].has_band) CHECK(json[k]["inside"].get<bool>() == rows[k].IsInside());
+  }
 }
 
 TEST_CASE("Comparison: the tibial force sums are read going down, and only the knee bend has them",

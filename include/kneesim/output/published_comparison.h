@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "kneesim/output/run_summary.h"
 #include "kneesim/solvers/sample_result.h"
 
@@ -69,6 +71,10 @@ std::vector<ComparisonRow> CompareWithPublished(const PublishedActivity& publish
 /// `flexion_deg`.
 double FindTibialForceGoingDown(const std::vector<SampleResult>& results, int deepest_sample,
                                 double flexion_deg);
+
+/// The rows for summary.json: quantity, kneesim, published_model, in_vivo, and where
+/// there is a band, band [low, high], value and inside.
+nlohmann::json ToJson(const std::vector<ComparisonRow>& rows);
 
 /// The rows as a Markdown table under `title`, with a "band" column: "inside",
 /// "OUTSIDE" or empty.
