@@ -12,9 +12,9 @@ namespace kneesim {
 namespace {
 
 // reference-values.md, "The published Ansys model".
-constexpr PublishedActivity kPublished[] = {{"knee-bend", 2563, 91.4, "up", true},
-                                            {"sit-down", 2600, 84.2, "", false},
-                                            {"stand-up", 2872, 86.1, "", false}};
+constexpr PublishedActivity kPublished[] = {{"knee-bend", 2563, 91.4, "up", true, 253},
+                                            {"sit-down", 2600, 84.2, "", false, 225},
+                                            {"stand-up", 2872, 86.1, "", false, 246}};
 
 // In vivo (reference-values.md, "Other in-vivo and model results").
 constexpr double kSquatPfForceLow_BW = 2.6, kSquatPfForceHigh_BW = 3.7;  // Trepczynski 2012
@@ -83,6 +83,10 @@ std::vector<ComparisonRow> CompareWithPublished(const PublishedActivity& publish
   medial.band_low = kMedialShareMean - kMedialShareSd;
   medial.band_high = kMedialShareMean + kMedialShareSd;
   rows.push_back(medial);
+
+  rows.push_back({"peak total tibial contact force",
+                  Format("%.0f %% BW", 100 * s.total_tibial_force_N.value / bw) + AtFlexion(s.total_tibial_force_N),
+                  "", Format("%.0f %% BW (resultant, average subject)", published.in_vivo_peak_tibial_force_pBW)});
 
   if (published.has_knee_bend_figures) {
     // A peak against the published model's, as a ratio (no band: another implant).

@@ -1,5 +1,6 @@
 #include "kneesim/output/published_comparison.h"
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,12 @@ const ComparisonRow& FindRow(const std::vector<ComparisonRow>& rows, const std::
 }
 
 constexpr double kBw = units::kReferenceBodyWeight;
+
+std::string FormatPercentBw(double force_N) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.0f %% BW", 100 * force_N / kBw);
+  return s;
+}
 
 }  // namespace
 
@@ -96,6 +103,8 @@ TEST_CASE("Comparison: the tibial force sums are read going down, and only the k
   const auto sit_down = CompareWithPublished(*FindPublishedActivity("sit-down"), results, s, kBw);
   for (const ComparisonRow& r : sit_down) CHECK(r.quantity.find("going down") == std::string::npos);
   CHECK(sit_down.size() + 6 == knee_bend.size());  // AP, rotation and the four sums
+  // The peak total tibial force in % BW: 5000 N.
+  CHECK(FindRow(sit_down, "peak total tibial").kneesim.find(FormatPercentBw(5000)) == 0);
 }
 
 }  // namespace kneesim

@@ -36,6 +36,9 @@ struct PublishedActivity {
   double pf_flexion_deg;       ///< at this flexion
   const char* pf_direction;    ///< "up", "down", or "" if not published
   bool has_knee_bend_figures;  ///< AP translation, tibial rotation, tibial force sums
+  /// Measured peak resultant tibial force of the activity, average subject, % BW
+  /// (Kutzner 2010): what the reconstructed load series peak at.
+  double in_vivo_peak_tibial_force_pBW;
 };
 
 /// The published values for `activity`, or null for another load series.
