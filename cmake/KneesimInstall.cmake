@@ -10,7 +10,7 @@ install(TARGETS kneesim kneesim_warnings EXPORT kneesimTargets
 install(TARGETS kneesim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/kneesim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # `kneesim plot`'s script and its published values, found by KNEESIM_DATA_DIR=PREFIX/share/kneesim.
-install(FILES plot/kneesim_plot.py plot/published_values.json DESTINATION ${CMAKE_INSTALL_DATADIR}/kneesim/plot)
+install(FILES plot/kneesim_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kneesim/plot)
 install(EXPORT kneesimTargets NAMESPACE kneesim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kneesim)
 
 configure_package_config_file(cmake/kneesimConfig.cmake.in

@@ -54,7 +54,6 @@ if IMPORT_ERROR is None:
     })
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PUBLISHED_VALUES = os.path.join(HERE, "published_values.json")
 
 FLEXION_LABEL = "knee flexion (deg)"
 PATELLA_CONVENTION = (
@@ -620,48 +619,6 @@ def md_cell(text):
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
-def load_published(activity):
-    with open(PUBLISHED_VALUES) as f:
-        data = json.load(f)
-    return data.get("activities", {}).get(activity, []), data.get("sources", {})
-
-
-def down_value_at_flexion(run, columns, flexion_deg):
-    """Sum of `columns` linearly interpolated where the downward movement first reaches
-    flexion_deg; None if it never does."""
-    flexion = run.down("flexion_deg")
-    total = sum(run.down(c) for c in columns)
-    for i in range(len(flexion) - 1):
-        a, b = flexion[i], flexion[i + 1]
-        if a <= flexion_deg <= b and b > a:
-            w = (flexion_deg - a) / (b - a)
-            return float(total[i] + w * (total[i + 1] - total[i]))
-        if a == flexion_deg:
-            return float(total[i])
-    return float(total[-1]) if len(flexion) and flexion[-1] == flexion_deg else None
-
-
-def kneesim_value(run, entry):
-    """(value in the entry's unit, flexion_deg, direction) of kneesim for a published entry."""
-    how = entry["kneesim"]
-    scale = entry.get("scale", 1.0)
-    peaks = run.results.get("peaks", {})
-    if "peak" in how:
-        peak = peaks.get(how["peak"])
-        if not isinstance(peak, dict):
-            return None, None, None
-        return peak["value"] * scale, peak.get("flexion_deg"), peak.get("direction")
-    if "scalar" in how:
-        value = peaks.get(how["scalar"])
-        return (None if value is None else value * scale), None, None
-    if "down_sum_at_flexion_deg" in how:
-        if not all(c in run.columns for c in how["columns"]):
-            return None, None, None
-        value = down_value_at_flexion(run, how["columns"], how["down_sum_at_flexion_deg"])
-        return (None if value is None else value * scale), how["down_sum_at_flexion_deg"], "down"
-    return None, None, None
-
-
 PEAK_NAMES = {
     "pf_force_N": ("peak patello-femoral force", "N"),
     "total_tibial_force_N": ("peak total tibial force (medial + lateral)", "N"),
@@ -678,21 +635,7 @@ PEAK_NAMES = {
 }
 
 
-def published_text(entry, sources):
-    text = f"{fmt(entry['value'])} {entry['unit']}"
-    if "sd" in entry:
-        text += f" +- {fmt(entry['sd'])}"
-    if "note" in entry:
-        text += f" ({entry['note']})"
-    if "flexion_deg" in entry:
-        text += f" at {fmt(entry['flexion_deg'])} deg"
-    if "direction" in entry:
-        text += f" ({entry['direction']})"
-    return text + f", {entry.get('kind', '')}, [{entry['source']}]"
-
-
 def run_report(run, figures):
-    published, sources = load_published(run.activity)
     lines = [f"# kneesim report: {run.activity} on {run.implant}", ""]
     lines += [f"- kneesim version: {run.version}",
               f"- status: **{run.status_text()}**",
@@ -706,50 +649,36 @@ def run_report(run, figures):
     lines += ["", f"Conventions. {PATELLA_CONVENTION} {TIBIOFEMORAL_CONVENTION}", ""]
 
     peaks = run.results.get("peaks", {})
-    used = set()
-    lines += ["## Peaks and published values", "",
-              "kneesim's peaks from summary.json (the signed value of largest magnitude), next to the "
-              "published values for this activity (plot/published_values.json).", "",
-              "| quantity | kneesim | at flexion (deg) | direction | published | kneesim / published |",
-              "|---|---|---|---|---|---|"]
+    lines += ["## Peaks", "",
+              "kneesim's peaks from summary.json: the signed value of largest magnitude.", "",
+              "| quantity | kneesim | at flexion (deg) | direction |", "|---|---|---|---|"]
     for key, (name, unit) in PEAK_NAMES.items():
         peak = peaks.get(key)
-        if not isinstance(peak, dict):
-            continue
-        matches = [e for e in published if e["kneesim"].get("peak") == key]
-        rows = matches or [None]
-        for entry in rows:
-            if entry is None:
-                lines.append(f"| {name} | {fmt(peak['value'])} {unit} | {fmt(peak['flexion_deg'])} | "
-                             f"{peak['direction']} | | |")
-                continue
-            used.add(id(entry))
-            value, _, _ = kneesim_value(run, entry)
-            shown = f"{fmt(peak['value'])} {unit}"
-            if entry["unit"] != unit:
-                shown += f" = {fmt(value)} {entry['unit']}"
-            ratio = fmt(value / entry["value"], 3) if value is not None and entry["value"] else ""
-            lines.append(f"| {name} | {shown} | {fmt(peak['flexion_deg'])} | {peak['direction']} | "
-                         f"{md_cell(published_text(entry, sources))} | {ratio} |")
-    for entry in published:
-        if id(entry) in used:
-            continue
-        value, flexion, direction = kneesim_value(run, entry)
-        ratio = fmt(value / entry["value"], 3) if value is not None and entry["value"] else ""
-        shown = "not reached" if value is None else f"{fmt(value)} {entry['unit']}"
-        lines.append(f"| {md_cell(entry['quantity'])} | {shown} | {fmt(flexion)} | {direction or ''} | "
-                     f"{md_cell(published_text(entry, sources))} | {ratio} |")
-    if "medial_share_at_peak_total_force" in peaks and not any(
-            e["kneesim"].get("scalar") == "medial_share_at_peak_total_force" for e in published):
+        if isinstance(peak, dict):
+            lines.append(f"| {name} | {fmt(peak['value'])} {unit} | {fmt(peak['flexion_deg'])} | "
+                         f"{peak['direction']} |")
+    if "medial_share_at_peak_total_force" in peaks:
         lines.append(f"| medial share of the tibial force at its peak | "
-                     f"{fmt(100 * peaks['medial_share_at_peak_total_force'])} % | | | | |")
-    if any("down_sum_at_flexion_deg" in e["kneesim"] for e in published):
-        lines += ["", "The forces going down at a flexion angle are results.csv's medial_force_N + "
-                  "lateral_force_N (magnitudes of the compartments' total forces) interpolated where the "
-                  "downward movement first reaches that angle."]
-    if not published:
-        lines += ["", f"No published values for activity '{run.activity}'."]
-    lines += ["", "Sources: " + "; ".join(f"[{k}] {v}" for k, v in sources.items()), ""]
+                     f"{fmt(100 * peaks['medial_share_at_peak_total_force'])} % | | |")
+    lines.append("")
+
+    lines += ["## Against the published values", ""]
+    validation = run.summary.get("validation")
+    if validation:
+        lines += ["The rows kneesim run wrote to summary.json (\"validation\", also validation.md): "
+                  "the published model (Sauer et al. 2021, another implant) and in vivo (Kutzner et al. "
+                  "2010, Trepczynski et al. 2012). The band column gives the verdict where the sources "
+                  "give a band.", "",
+                  "| quantity | kneesim | published model | in vivo | band |", "|---|---|---|---|---|"]
+        for row in validation:
+            verdict = "" if "inside" not in row else ("inside" if row["inside"] else "OUTSIDE")
+            cells = [row.get(k, "") for k in ("quantity", "kneesim", "published_model", "in_vivo")] + [verdict]
+            lines.append("| " + " | ".join(md_cell(c) for c in cells) + " |")
+    else:
+        lines.append(f"No validation rows in summary.json: published values exist only for the shipped "
+                     f"activities (knee-bend, sit-down, stand-up), not for '{run.activity}', or the run "
+                     f"solved no sample.")
+    lines.append("")
 
     lines += ["## Mismatch of the contact force to the load", ""]
     mismatch = run.results.get("mismatch")

@@ -162,13 +162,16 @@ class RunFolderTest(unittest.TestCase):
         for name, _, _ in kp.RUN_FIGURES:
             self.assertIn(f"(figures/{name}.png)", report)
             self.assertIn(f"(figures/{name}.svg)", report)
-        # The peak PF force of summary.json is in the table, next to the published value.
+        # The peak PF force of summary.json is in the peaks table, and every validation
+        # row of summary.json in the table against the published values, with its verdict.
         peak = self.summary["results"]["peaks"]["pf_force_N"]
         self.assertIn(f"| peak patello-femoral force | {kp.fmt(peak['value'])} N |", report)
-        published, _ = kp.load_published(self.summary["activity"])
-        for entry in published:
-            if entry["kneesim"].get("peak") == "pf_force_N" and entry["unit"] == "N":
-                self.assertIn(f"{kp.fmt(entry['value'])} N", report)
+        validation = self.summary.get("validation", [])
+        self.assertTrue(validation)  # the fixture is a shipped activity
+        for row in validation:
+            verdict = "" if "inside" not in row else ("inside" if row["inside"] else "OUTSIDE")
+            self.assertIn(f"| {kp.md_cell(row['quantity'])} | {kp.md_cell(row['kneesim'])} |", report)
+            self.assertIn(f"| {verdict} |", report)
         self.assertIn(f"{kp.fmt(self.summary['results']['mismatch']['max_N'])} N", report)
 
     def test_plotted_lines_are_the_csv_columns_split_at_the_deepest_sample(self):

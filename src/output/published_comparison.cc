@@ -16,6 +16,8 @@ constexpr PublishedActivity kPublished[] = {{"knee-bend", 2563, 91.4, "up", true
                                             {"sit-down", 2600, 84.2, "", false, 225},
                                             {"stand-up", 2872, 86.1, "", false, 246}};
 
+constexpr double kMedialShareModel = 0.40;  // every activity: the published model's split
+
 // In vivo (reference-values.md, "Other in-vivo and model results").
 constexpr double kSquatPfForceLow_BW = 2.6, kSquatPfForceHigh_BW = 3.7;  // Trepczynski 2012
 constexpr double kMedialShareMean = 0.42, kMedialShareSd = 0.08;         // Kutzner 2010
@@ -24,6 +26,12 @@ constexpr double kSagittalMomentLow_pBWm = -0.44, kSagittalMomentHigh_pBWm = 3.1
 // The split balances F^B at every sample to this fraction of the peak load (the
 // one-sample lag's residual; the validation tests' hard claim).
 constexpr double kMismatchFractionOfPeakLoad = 0.01;
+
+constexpr const char* kSourceModel =
+    "Sauer A. et al. (2021), Appl Sci 11:10322 (Ansys, Columbus UC implant: another geometry)";
+constexpr const char* kSourcesInVivo =
+    "Kutzner I. et al. (2010), J Biomech 43:2164 (tibial forces, moments, medial share); "
+    "Trepczynski A. et al. (2012) (patello-femoral force in a squat)";
 
 std::string Format(const char* format, double a, double b = 0, double c = 0) {
   char buffer[160];
@@ -49,7 +57,7 @@ double FindTibialForceGoingDown(const std::vector<SampleResult>& results, int de
     const double d = std::abs(results[i].flexion / units::kDegree - flexion_deg);
     if (d < best) {
       best = d;
-      force = results[i].forces.tibial_regions[0].normal_force + results[i].forces.tibial_regions[1].normal_force;
+      force = CalcMedialForce(results[i]) + CalcLateralForce(results[i]);
     }
   }
   return force;
@@ -76,7 +84,7 @@ std::vector<ComparisonRow> CompareWithPublished(const PublishedActivity& publish
   ComparisonRow medial{"medial share of the tibial force at its peak",
                        Format("%.1f %% (%.0f N at %.1f deg)", 100 * s.medial_share_at_peak_total,
                               s.total_tibial_force_N.value, s.total_tibial_force_N.flexion / units::kDegree),
-                       Format("%.0f %%", 100 * PublishedKneeBend::kMedialShareModel),
+                       Format("%.0f %%", 100 * kMedialShareModel),
                        Format("%.0f +- %.0f %%", 100 * kMedialShareMean, 100 * kMedialShareSd)};
   medial.has_band = true;
   medial.value = s.medial_share_at_peak_total;
@@ -111,12 +119,10 @@ std::vector<ComparisonRow> CompareWithPublished(const PublishedActivity& publish
 
   // Tibial moments on the tibia (-M, see the header), whole cycle, % BWm.
   Vector3 low = Vector3::Constant(std::numeric_limits<double>::infinity()), high = -low;
-  double peak_load = 0.0;
   for (const SampleResult& r : results) {
     const Vector3 m_tibia_pBWm = Vector3::Zero() - 100.0 * r.forces.m_contact_on_femur_O / bw;  // no -0
     low = low.cwiseMin(m_tibia_pBWm);
     high = high.cwiseMax(m_tibia_pBWm);
-    peak_load = std::max(peak_load, r.f_B.norm());
   }
   const struct {
     const char* name;
@@ -139,10 +145,10 @@ std::vector<ComparisonRow> CompareWithPublished(const PublishedActivity& publish
 
   ComparisonRow mismatch{"contact-force mismatch to F^B",
                          Format("max %.1f N (%.2f %% of the peak load), mean %.2f N", s.max_mismatch_N,
-                                100 * s.max_mismatch_N / peak_load, s.mean_mismatch_N),
+                                100 * s.max_mismatch_N / s.peak_load_N, s.mean_mismatch_N),
                          "", ""};
   mismatch.has_band = true;
-  mismatch.value = s.max_mismatch_N / peak_load;
+  mismatch.value = s.max_mismatch_N / s.peak_load_N;
   mismatch.band_low = 0.0;
   mismatch.band_high = kMismatchFractionOfPeakLoad;
   rows.push_back(mismatch);
@@ -172,6 +178,7 @@ std::string FormatComparisonTable(const std::string& title, const std::vector<Co
     out << "| " << r.quantity << " | " << r.kneesim << " | " << r.published_model << " | " << r.in_vivo << " | "
         << (r.has_band ? (r.IsInside() ? "inside" : "OUTSIDE") : "") << " |\n";
   }
+  out << "\nPublished model: " << kSourceModel << ". In vivo: " << kSourcesInVivo << ".\n";
   return out.str();
 }
 

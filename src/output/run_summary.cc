@@ -30,6 +30,9 @@ Peak FindPeak(const std::vector<SampleResult>& results, int deepest, int first, 
 
 }  // namespace
 
+double CalcMedialForce(const SampleResult& result) { return result.forces.tibial_regions[0].f_B_W.norm(); }
+double CalcLateralForce(const SampleResult& result) { return result.forces.tibial_regions[1].f_B_W.norm(); }
+
 RunSummary CalcRunSummary(const std::vector<SampleResult>& results) {
   RunSummary s;
   s.samples = int(results.size());
@@ -42,17 +45,15 @@ RunSummary CalcRunSummary(const std::vector<SampleResult>& results) {
   const double mm = 1.0 / units::kMillimetre, deg = 1.0 / units::kDegree;
   auto all = [&](auto f) { return FindPeak(results, deepest, 0, n, f); };
   auto down = [&](auto f) { return FindPeak(results, deepest, 0, deepest + 1, f); };
-  auto medial = [](const SampleResult& r) { return r.forces.tibial_regions[0].f_B_W.norm(); };
-  auto lateral = [](const SampleResult& r) { return r.forces.tibial_regions[1].f_B_W.norm(); };
 
   s.pf_force_N = all([](const SampleResult& r) { return r.forces.patellofemoral.f_B_W.norm(); });
-  s.total_tibial_force_N = all([&](const SampleResult& r) { return medial(r) + lateral(r); });
+  s.total_tibial_force_N = all([](const SampleResult& r) { return CalcMedialForce(r) + CalcLateralForce(r); });
   {
     const SampleResult* at = nullptr;
     for (const SampleResult& r : results)
       if (r.sample == s.total_tibial_force_N.sample) at = &r;
-    const double total = medial(*at) + lateral(*at);
-    s.medial_share_at_peak_total = total > 0 ? medial(*at) / total : 0.0;
+    const double total = CalcMedialForce(*at) + CalcLateralForce(*at);
+    s.medial_share_at_peak_total = total > 0 ? CalcMedialForce(*at) / total : 0.0;
   }
   s.femoral_ap_mm = all([&](const SampleResult& r) { return r.kinematics.femoral_ap * mm; });
   s.tibial_rotation_deg = all([&](const SampleResult& r) { return -r.kinematics.femoral_rotation * deg; });
@@ -72,6 +73,7 @@ RunSummary CalcRunSummary(const std::vector<SampleResult>& results) {
   for (const SampleResult& r : results) {
     s.max_mismatch_N = std::max(s.max_mismatch_N, r.CalcMismatch());
     mismatch_sum += r.CalcMismatch();
+    s.peak_load_N = std::max(s.peak_load_N, r.f_B.norm());
     iterations += r.diagnostics.newton_iterations;
     if (r.split.tendon_clamped) ++s.clamped_tendon_samples;
   }
@@ -125,7 +127,7 @@ nlohmann::json ToJson(const RunSummary& s) {
       {"down_patella_spin_deg", ToJson(s.down_patella_spin_deg)},
       {"down_patella_tilt_deg", ToJson(s.down_patella_tilt_deg)},
       {"down_patella_shift_mm", ToJson(s.down_patella_shift_mm)}};
-  j["mismatch"] = {{"max_N", s.max_mismatch_N}, {"mean_N", s.mean_mismatch_N}};
+  j["mismatch"] = {{"max_N", s.max_mismatch_N}, {"mean_N", s.mean_mismatch_N}, {"peak_load_N", s.peak_load_N}};
   j["clamped_tendon_samples"] = s.clamped_tendon_samples;
   j["mean_newton_iterations"] = s.mean_newton_iterations;
   if (s.has_measured_moments) {

@@ -143,7 +143,7 @@ RunOutcome RunSimulation(const RunRequest& request) {
   if (const PublishedActivity* published = FindPublishedActivity(request.activity); published && !results.empty()) {
     outcome.comparison = CompareWithPublished(*published, results, outcome.summary, units::kReferenceBodyWeight);
     std::string title = "# kneesim " + request.activity + " on " + request.implant.name +
-                        " against the published values (BW = 981 N; sources in reference-values.md)";
+                        " against the published values (BW = 981 N; sources below the table)";
     if (!outcome.complete)
       title += "\n\nINCOMPLETE: " + std::to_string(results.size()) + " of " + std::to_string(total) + " samples";
     WriteFileAtomically(request.output_dir / "validation.md", FormatComparisonTable(title, outcome.comparison));

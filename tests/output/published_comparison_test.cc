@@ -97,6 +97,7 @@ TEST_CASE("Comparison: the tibial force sums are read going down, and only the k
                                              MakeSample(1, 95, 3000, Vector3(0.01, 0, 0), 0),
                                              MakeSample(2, 30, 5000, Vector3(0.01, 0, 0), 0)};
   const RunSummary s = CalcRunSummary(results);
+  CHECK(s.peak_load_N == 5000);  // max |F^B|, the mismatch row's scale
   CHECK(FindTibialForceGoingDown(results, s.deepest_sample, 30) == 1000);
   const auto knee_bend = CompareWithPublished(*FindPublishedActivity("knee-bend"), results, s, kBw);
   CHECK(FindRow(knee_bend, "medial + lateral tibial force going down at 30").kneesim == "1000 N (ratio 0.68)");

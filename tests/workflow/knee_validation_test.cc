@@ -108,9 +108,7 @@ void ValidateActivity(const ImplantDescription& implant, const std::string& acti
   CHECK(run.deepest_quadriceps_penetration < 0.5e-3);
 
   // Hard claims.
-  double peak_load = 0.0;
-  for (const SampleResult& r : results) peak_load = std::max(peak_load, r.f_B.norm());
-  CHECK(s.max_mismatch_N < 0.01 * peak_load);  // the one-sample lag balances F^B to 1 %
+  CHECK(s.max_mismatch_N < 0.01 * s.peak_load_N);  // the one-sample lag balances F^B to 1 %
   const double pf_deg = s.pf_force_N.flexion / units::kDegree;
   CHECK(std::abs(pf_deg - ref->pf_flexion_deg) < 10.0);
   if (*ref->pf_direction) CHECK(s.pf_force_N.direction == ref->pf_direction);

@@ -51,7 +51,6 @@ struct PublishedKneeBend {
   static constexpr double kTibialForceGoingDown[4][2] = {{30, 1477}, {60, 2260}, {75, 2700}, {90, 3073}};
   static constexpr double kMaxFemoralAp_mm = 16.0, kMaxFemoralApFlexion_deg = 98.1;
   static constexpr double kMaxTibialRotation_deg = 8.0, kMaxTibialRotationFlexion_deg = 93.6;
-  static constexpr double kMedialShareModel = 0.40;
 };
 
 struct ComparisonRow {
@@ -70,8 +69,8 @@ std::vector<ComparisonRow> CompareWithPublished(const PublishedActivity& publish
                                                 const std::vector<SampleResult>& results,
                                                 const RunSummary& summary, double body_weight_N);
 
-/// Medial + lateral tibial contact force (N) at the downward sample nearest
-/// `flexion_deg`.
+/// Medial + lateral tibial contact force (N, CalcMedialForce + CalcLateralForce, as
+/// the summary's total) at the downward sample nearest `flexion_deg`.
 double FindTibialForceGoingDown(const std::vector<SampleResult>& results, int deepest_sample,
                                 double flexion_deg);
 
@@ -80,7 +79,7 @@ double FindTibialForceGoingDown(const std::vector<SampleResult>& results, int de
 nlohmann::json ToJson(const std::vector<ComparisonRow>& rows);
 
 /// The rows as a Markdown table under `title`, with a "band" column: "inside",
-/// "OUTSIDE" or empty.
+/// "OUTSIDE" or empty, and the sources below it.
 std::string FormatComparisonTable(const std::string& title, const std::vector<ComparisonRow>& rows);
 
 }  // namespace kneesim

@@ -36,6 +36,7 @@ struct RunSummary {
   Peak down_patella_flexion_deg, down_patella_spin_deg, down_patella_tilt_deg, down_patella_shift_mm;
   double max_mismatch_N = 0.0;
   double mean_mismatch_N = 0.0;
+  double peak_load_N = 0.0;  ///< max |F^B| over the cycle, the scale of the mismatch
   int clamped_tendon_samples = 0;
   double mean_newton_iterations = 0.0;
   /// Against the measured moments M^B, when the load series has them: per axis
@@ -46,6 +47,11 @@ struct RunSummary {
 };
 
 RunSummary CalcRunSummary(const std::vector<SampleResult>& results);
+
+/// Medial and lateral tibial contact force of a sample (N): the magnitudes of the
+/// compartments' total forces, as results.csv's medial_force_N and lateral_force_N.
+double CalcMedialForce(const SampleResult& result);
+double CalcLateralForce(const SampleResult& result);
 
 nlohmann::json ToJson(const Peak& peak);
 nlohmann::json ToJson(const RunSummary& summary);
