@@ -4,6 +4,7 @@
 #include <array>
 #include <map>
 #include <cmath>
+#include <limits>
 
 #include "kneesim/common/error.h"
 #include "kneesim/math/rotation.h"
@@ -87,6 +88,8 @@ MeshContactState MeshContactPair::MakeState() const {
   s.pressure.assign(n, 0.0);
   s.force_B_W.assign(n, Vector3::Zero());
   s.cluster_far.assign(cluster_radius_.size(), 0);
+  s.cluster_culled_X_AB.assign(cluster_radius_.size(), RigidTransform::Identity());
+  s.cluster_spare_motion.assign(cluster_radius_.size(), -1.0);
   return s;
 }
 
@@ -125,12 +128,28 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
       }
       continue;
     }
+    if (state->cluster_spare_motion[c] > 0) {
+      // No node has moved farther since every one was culled than the centre's
+      // displacement plus the rotation's (|dR (p - centre)| <= |dR|_F radius): if that
+      // is below each node's spare motion, each still is culled, with no force.
+      const RigidTransform& X_then = state->cluster_culled_X_AB[c];
+      const double moved = (centre_A - X_then * cluster_centre_B_[c]).norm() +
+                           (X_AB.linear() - X_then.linear()).norm() * cluster_radius_[c];
+      if (moved < state->cluster_spare_motion[c]) {
+        state->cluster_far[c] = 1;  // nodes not placed (their forces are zero already)
+        continue;
+      }
+    }
     state->cluster_far[c] = 0;
-    for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k) EvaluateNode(cluster_nodes_[k], ctx, state, pair);
+    double spare = std::numeric_limits<double>::infinity();
+    for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k)
+      spare = std::min(spare, EvaluateNode(cluster_nodes_[k], ctx, state, pair));
+    state->cluster_spare_motion[c] = spare;
+    state->cluster_culled_X_AB[c] = X_AB;
   }
 }
 
-void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const {
+double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const {
   const Vector3 y = ctx.X_AB * p_BN_[i];
   state->y_A[i] = y;
   state->pressure[i] = 0.0;
@@ -140,11 +159,16 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
   // Culling: a node known to be outside by more than its cut-off stays outside
   // while it has moved less than the difference.
   const double cutoff = CalcCullingCutoff(ctx.normal_law, state->multiplier[i]);
+  // The spare motion is measured against the cut-off at the sample's first penalty,
+  // the largest (the ramp only raises it within a sample, the commit resets it), so
+  // that it holds across samples; a culled node's multiplier only falls (to its zero
+  // pressure, at the next update).
+  const double widest_cutoff = CalcCullingCutoff(normal_law_, state->multiplier[i]);
   if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff) {
     const double moved = (y - state->last_query_y_A[i]).norm();
     if (moved < state->last_query_distance[i] - cutoff) {
       state->gap[i] = state->last_query_distance[i];
-      return;
+      return state->last_query_distance[i] - widest_cutoff - moved;
     }
     // Beyond that ball the master's distance bound may still keep the node out of
     // reach: farther than the cut-off plus the boundary fade, no force acts, and
@@ -157,7 +181,7 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
       state->last_query_y_A[i] = y;
       state->last_query_distance[i] = bound;
       state->gap[i] = bound;
-      return;
+      return bound - widest_cutoff;
     }
   }
   const ClosestPoint cp = master_->FindClosestPoint(y, state->hint_triangle[i], &state->counters);
@@ -172,7 +196,7 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
   MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, false);
   if (!boundary && ctx.normal_law.CalcPressure(-surface.gap, state->multiplier[i]).pressure <= 0) {
     state->gap[i] = surface.gap;
-    return;
+    return -1.0;
   }
   if (ctx.with_stiffness) surface = master_->CalcSmoothSurface(cp, y, true);
   // Beyond an open patch's boundary the gap is measured to the surface continued by
@@ -190,7 +214,7 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
       // Out of reach until it has moved s - kBoundaryFade (culling above).
       state->last_query_distance[i] = s - kBoundaryFade + cutoff;
       state->gap[i] = std::abs(cp.signed_distance);
-      return;
+      return -1.0;
     }
     // In the fade zone the gap is measured to the tangent plane, which the facet
     // distance does not bound (a node 0.5 mm beyond the rim and 0.05 mm above the
@@ -211,7 +235,7 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
   state->gap[i] = surface.gap;
   const double delta = -surface.gap;
   const PressureAndSlope law = ctx.normal_law.CalcPressure(delta, state->multiplier[i]);
-  if (law.pressure <= 0) return;
+  if (law.pressure <= 0) return -1.0;
   const double a = node_area_[i];
   const Vector3& n = surface.n;
   const Matrix3& N_y = surface.dn_dp;
@@ -261,6 +285,7 @@ void MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactSta
     pair->wrench.segment<3>(6) += (x - ctx.o_B).cross(f_W);
     pair->wrench.segment<3>(9) += f_W;
   }
+  return -1.0;
 }
 
 std::vector<ContactRegionSummary> MeshContactPair::Summarise(const RigidTransform& X_WA,

@@ -267,6 +267,38 @@ TEST_CASE("Culling hides no force within the contact law's onset band: a node pr
   }
 }
 
+TEST_CASE("Culling hides no force when a whole cluster is skipped: a cluster culled flat and then tilted "
+          "about its centre into the plane is evaluated",
+          "[mechanics][contact]") {
+  // A cluster all of whose nodes were culled is skipped while it has moved less than
+  // their spare motion. Tilting it about its own centre moves the centre not at all
+  // but its rim by 0.8 mm: only the rotation's share of the bound sees that.
+  const auto plane = std::make_shared<MeshProximity>(test::MakeSquarePatch(0.01, 10));
+  TriangleMesh nodes = test::MakeSquarePatch(3.6e-3, 6, 0.0, /*up=*/false);
+  const Vector3 c_B(2e-3, 2e-3, 0.0);  // inside one 4 mm cluster cell
+  for (Vector3& v : nodes.vertices) v += c_B;
+  const MeshContactPair pair(plane, nodes, FoundationLaw(), FrictionLaw{});
+  MeshContactState warm = pair.MakeState();
+  REQUIRE(warm.cluster_far.size() == 1);
+  auto pose = [&](double tilt) {  // B held 0.5 mm above the plane, tilted about x through c_B
+    const Matrix3 R = ExpSO3(Vector3(tilt, 0, 0));
+    return Pose(R, Vector3(1.3e-4, 0.7e-4, 5e-4) + c_B - R * c_B);
+  };
+  // Queried, then culled node by node (which records the cluster's spare motion),
+  // then skipped as a whole, then tilted.
+  const double tilts[] = {0.0, 0.0, 0.0, 0.45};
+  for (int k = 0; k < 4; ++k) {
+    INFO("evaluation " << k);
+    PairWrench warm_wrench, fresh_wrench;
+    MeshContactState fresh = pair.MakeState();
+    pair.Evaluate(RigidTransform::Identity(), pose(tilts[k]), &warm, &warm_wrench, false);
+    pair.Evaluate(RigidTransform::Identity(), pose(tilts[k]), &fresh, &fresh_wrench, false);
+    CHECK(warm.cluster_far[0] == (k == 2));  // skipped as a whole only while unmoved
+    if (k == 3) REQUIRE(fresh_wrench.wrench(11) > 1.0);  // the rim pressed into the plane
+    REQUIRE((warm_wrench.wrench - fresh_wrench.wrench).norm() <= 1e-9 * std::max(1.0, fresh_wrench.wrench.norm()));
+  }
+}
+
 TEST_CASE("Contact tangent stiffness matches central finite differences",
           "[mechanics][contact]") {
   // Two set-ups: a finely meshed sphere on a plane of nodes (closest points on faces);

@@ -58,6 +58,11 @@ struct MeshContactState {
   double penalty_scale = 1.0;                ///< k_pen / initial k_pen in this sample's updates
   double max_multiplier = 0.0;               ///< max_i lambda_i, Pa (bounds every node's reach)
   std::vector<char> cluster_far;             ///< per node cluster: skipped at the last evaluation
+  /// Per node cluster: every node was culled at the pose cluster_culled_X_AB[c] of B
+  /// in A, each with at least cluster_spare_motion[c] (m) of motion to spare before
+  /// it could need a query; negative: no such pose (see Evaluate).
+  std::vector<RigidTransform> cluster_culled_X_AB;
+  std::vector<double> cluster_spare_motion;
   RigidTransform last_X_AB = RigidTransform::Identity();  ///< pose of B in A at the last evaluation
   std::vector<Vector3> slip_anchor_A;        ///< friction slip is measured from here, A, m
   bool has_committed = false;                ///< false: no slip history yet (no friction)
@@ -123,7 +128,9 @@ class MeshContactPair {
     bool friction = false, with_stiffness = false;
     NormalContactLaw normal_law;  // with this sample's penalty
   };
-  void EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const;
+  /// Returns how far the node may move from here and stay culled (m), or a negative
+  /// number if it was queried.
+  double EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const;
 
   std::shared_ptr<const MeshProximity> master_;
   std::vector<Vector3> p_BN_;      // node positions in B, m
@@ -136,7 +143,8 @@ class MeshContactPair {
   // bounding box in A; a cluster whose sphere is farther from the box than any
   // node's reach is skipped as a whole. Within a cluster a node is culled while its
   // last distance, or the master's distance bound, keeps it out of reach
-  // (EvaluateNode).
+  // (EvaluateNode); a cluster all of whose nodes were culled is skipped as a whole
+  // while it has moved less than their smallest spare motion.
   std::vector<Vector3> cluster_centre_B_;
   std::vector<double> cluster_radius_;
   std::vector<int> cluster_offsets_, cluster_nodes_;
