@@ -22,6 +22,7 @@ add_library(kneesim
   geometry/mesh_io.cc
   geometry/mesh_proximity.cc
   geometry/distance_bound_grid.cc
+  geometry/smooth_gap_bound.cc
   geometry/mesh_validation.cc
   # loads: load series, readers, reconstructed cycles
   loads/load_series_reader.cc

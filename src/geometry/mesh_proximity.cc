@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -46,6 +47,7 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), di
   for (Vector3& n : vertex_pseudonormals_) {
     if (n.norm() > 0) n.normalize();
   }
+  smooth_gap_bound_ = std::make_unique<const SmoothGapBound>(mesh_, face_normals_, vertex_pseudonormals_, kPhongShape);
 
   // Edge pseudonormals: the sum of the (one or two) adjacent face normals.
   std::map<std::pair<std::int32_t, std::int32_t>, Vector3> edge_sum;
@@ -134,8 +136,6 @@ Vector3 MeshProximity::CalcFeaturePseudonormal(std::int32_t t, TriangleFeature f
 
 MeshProximity::SmoothSurfacePoint MeshProximity::CalcSmoothSurface(const ClosestPoint& c, const Vector3& p,
                                                                    bool with_derivatives) const {
-  // Phong shape factor: 1/2 reproduces the sag of a sphere through the vertices.
-  constexpr double kShape = 0.5;
   const auto& tri = mesh_.triangles[c.triangle];
   const Vector3* v[3] = {&mesh_.vertices[tri[0]], &mesh_.vertices[tri[1]], &mesh_.vertices[tri[2]]};
   const Vector3* N[3] = {&vertex_pseudonormals_[tri[0]], &vertex_pseudonormals_[tri[1]],
@@ -155,12 +155,12 @@ MeshProximity::SmoothSurfacePoint MeshProximity::CalcSmoothSurface(const Closest
   const double m_norm = m.norm();
   SmoothSurfacePoint r;
   r.n = m / m_norm;
-  // Surface point: S = Q + kShape sum_i b_i (pi_i - Q), pi_i - Q = -h_i N_i.
+  // Surface point: S = Q + kPhongShape sum_i b_i (pi_i - Q), pi_i - Q = -h_i N_i.
   double h[3];
   Vector3 S = Q;
   for (int i = 0; i < 3; ++i) {
     h[i] = (Q - *v[i]).dot(*N[i]);
-    S -= kShape * b[i] * h[i] * *N[i];
+    S -= kPhongShape * b[i] * h[i] * *N[i];
   }
   const Vector3 d = p - S;
   r.p_MS = S;
@@ -193,13 +193,21 @@ MeshProximity::SmoothSurfacePoint MeshProximity::CalcSmoothSurface(const Closest
   for (int i = 0; i < 3; ++i) {
     dm_dQ += *N[i] * db_dQ.row(i);
     // d(b_i h_i N_i)/dQ = N_i (h_i db_i/dQ + b_i N_i^T)
-    dS_dQ -= kShape * *N[i] * (h[i] * db_dQ.row(i) + b[i] * N[i]->transpose());
+    dS_dQ -= kPhongShape * *N[i] * (h[i] * db_dQ.row(i) + b[i] * N[i]->transpose());
   }
   r.dn_dp = (Matrix3::Identity() - r.n * r.n.transpose()) / m_norm * dm_dQ * dQ_dp;
   r.dS_dp = dS_dQ * dQ_dp;
   // g = n . (P - S(Q(P))):  dg/dP = n^T (I - dS/dQ dQ/dP) + (P - S)^T dn/dP.
   r.dgap_dp = (r.n.transpose() * (Matrix3::Identity() - dS_dQ * dQ_dp) + d.transpose() * r.dn_dp).transpose();
   return r;
+}
+
+double MeshProximity::CalcDistanceUpperBound(const Vector3& p_MP, std::int32_t* triangle) const {
+  const std::int32_t t = distance_bound_.FindNearTriangle(p_MP);
+  *triangle = t;
+  if (t < 0) return std::numeric_limits<double>::infinity();
+  return (CalcClosestPointOnTriangle(p_MP, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2)).first - p_MP)
+      .norm();
 }
 
 bool MeshProximity::IsBoundaryFeature(std::int32_t t, TriangleFeature feature) const {

@@ -11,22 +11,12 @@
 
 namespace kneesim {
 namespace {
-// A node whose last query found it farther outside than its pressure cut-off plus
-// this margin is not queried again until it has moved that far (m).
-constexpr double kCullingMargin = 1e-4;
 // Tangential distance beyond an open patch's boundary over which a node's force
 // fades out (m): the order of the articular edges' rounding (1 mm on kneesim's
 // implants) and of the meshes' edge lengths.
 constexpr double kBoundaryFade = 1e-3;
 // Edge of the cubes that group nodes into clusters for the broad phase (m).
 constexpr double kClusterCell = 4e-3;
-
-// The facet distance (m) beyond which a node with multiplier `lambda` under `law`
-// (this sample's penalty) carries no force, away from an open boundary (beyond one
-// the fade adds kBoundaryFade): the law's reach, with its onset band, and the margin.
-double CalcCullingCutoff(const NormalContactLaw& law, double lambda) {
-  return law.CalcPressureReach(lambda) + kCullingMargin;
-}
 
 }  // namespace
 
@@ -78,7 +68,7 @@ MeshContactState MeshContactPair::MakeState() const {
   const std::size_t n = p_BN_.size();
   MeshContactState s;
   s.hint_triangle.assign(n, -1);
-  s.last_query_distance.assign(n, 0.0);
+  s.clearance.assign(n, 0.0);
   s.last_query_y_A.assign(n, Vector3::Zero());
   s.multiplier.assign(n, 0.0);
   s.slip_anchor_A.assign(n, Vector3::Zero());
@@ -108,9 +98,12 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   ctx.with_stiffness = with_stiffness;
   const RigidTransform& X_AB = ctx.X_AB;
   state->last_X_AB = X_AB;
-  // No node reaches farther out than this (m): the largest multiplier's cut-off and
-  // the fade beyond an open boundary.
-  const double reach = CalcCullingCutoff(ctx.normal_law, state->max_multiplier) + kBoundaryFade;
+  // No node with force lies farther from the facets than this (m): the largest
+  // multiplier's reach on the smooth surface, the surface's largest offset from the
+  // facets, and the fade beyond an open boundary.
+  const SmoothGapBound& gap_bound = master_->smooth_gap_bound();
+  const double reach = gap_bound.scale() * ctx.normal_law.CalcPressureReach(state->max_multiplier) +
+                       gap_bound.global_offset() + kBoundaryFade;
 
   for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
     const Vector3 centre_A = X_AB * cluster_centre_B_[c];
@@ -156,38 +149,53 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
   state->force_B_W[i].setZero();
   state->slip_t_A[i].setZero();
 
-  // Culling: a node known to be outside by more than its cut-off stays outside
-  // while it has moved less than the difference.
-  const double cutoff = CalcCullingCutoff(ctx.normal_law, state->multiplier[i]);
-  // The spare motion is measured against the cut-off at the sample's first penalty,
-  // the largest (the ramp only raises it within a sample, the commit resets it), so
-  // that it holds across samples; a culled node's multiplier only falls (to its zero
-  // pressure, at the next update).
-  const double widest_cutoff = CalcCullingCutoff(normal_law_, state->multiplier[i]);
-  if (state->hint_triangle[i] >= 0 && state->last_query_distance[i] > cutoff) {
+  // Culling. A node's clearance is its facet distance at the last query less the
+  // smooth surface's offset from the facets there (SmoothGapBound): it carries no
+  // force while it stays within clearance - scale * reach of where it was, reach
+  // the distance from the smooth surface at which its pressure starts.
+  const SmoothGapBound& gap_bound = master_->smooth_gap_bound();
+  const double reach = gap_bound.scale() * ctx.normal_law.CalcPressureReach(state->multiplier[i]);
+  // The spare motion is measured against the reach at the sample's first penalty,
+  // the largest (the ramp only raises the penalty within a sample, the commit resets
+  // it), so that it holds across samples; a culled node's multiplier only falls (to
+  // its zero pressure, at the next update).
+  const double widest_reach = gap_bound.scale() * normal_law_.CalcPressureReach(state->multiplier[i]);
+  if (state->hint_triangle[i] >= 0 && state->clearance[i] > reach) {
     const double moved = (y - state->last_query_y_A[i]).norm();
-    if (moved < state->last_query_distance[i] - cutoff) {
-      state->gap[i] = state->last_query_distance[i];
-      return state->last_query_distance[i] - widest_cutoff - moved;
+    if (moved < state->clearance[i] - reach) {
+      state->gap[i] = state->clearance[i];
+      return state->clearance[i] - widest_reach - moved;
     }
     // Beyond that ball the master's distance bound may still keep the node out of
-    // reach: farther than the cut-off plus the boundary fade, no force acts, and
-    // if the straight path from the last known place passes no closer to the
-    // surface than zero (moved < both distance bounds' sum, each 1-Lipschitz) the
-    // node has not crossed it. It is culled from here on the bound, which spares
-    // the exact query far from the surface, the costly global one.
-    const double bound = master_->CalcDistanceLowerBound(y) - kBoundaryFade;
-    if (bound > cutoff && moved < state->last_query_distance[i] + bound) {
-      state->last_query_y_A[i] = y;
-      state->last_query_distance[i] = bound;
-      state->gap[i] = bound;
-      return bound - widest_cutoff;
+    // reach: farther than the reach, the fade beyond a boundary and the offset of
+    // the facets within its distance (at most the distance to a near triangle), no
+    // force acts, and if the straight path from the last known place passes no
+    // closer to the surface than zero (moved < both distance bounds' sum, each
+    // 1-Lipschitz) the node has not crossed it. It is culled from here on the
+    // bound, which spares the exact query far from the surface, the costly global
+    // one. Its closest facet point stays within 3 times the upper bound of here, so
+    // within 4 times it of the near triangle.
+    const double lower = master_->CalcDistanceLowerBound(y) - kBoundaryFade;
+    if (lower > reach && moved < state->clearance[i] + lower) {
+      std::int32_t near_triangle = -1;
+      const double upper = master_->CalcDistanceUpperBound(y, &near_triangle);
+      const double bound = lower - gap_bound.CalcOffset(near_triangle, 4 * upper);
+      if (bound > reach) {
+        state->last_query_y_A[i] = y;
+        state->clearance[i] = bound;
+        state->gap[i] = bound;
+        return bound - widest_reach;
+      }
     }
   }
   const ClosestPoint cp = master_->FindClosestPoint(y, state->hint_triangle[i], &state->counters);
   state->hint_triangle[i] = cp.triangle;
   state->last_query_y_A[i] = y;
-  state->last_query_distance[i] = cp.signed_distance;
+  // A node culled from here moves less than its distance d, so its closest facet
+  // point then lies within 3 d of here, 4 d of this closest point's triangle: the
+  // offset of the facets within that.
+  const double offset = gap_bound.CalcOffset(cp.triangle, 4 * std::abs(cp.signed_distance));
+  state->clearance[i] = cp.signed_distance - offset;
   state->gap[i] = cp.signed_distance;
   // Gap, normal and their derivatives on the smooth surface through the facets;
   // the derivatives only for a node that carries pressure (most queried nodes are
@@ -211,17 +219,18 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
     const Vector3 r_t = r - surface.gap * surface.n;
     const double s = r_t.norm();
     if (s >= kBoundaryFade) {
-      // Out of reach until it has moved s - kBoundaryFade (culling above).
-      state->last_query_distance[i] = s - kBoundaryFade + cutoff;
+      // Out of reach until it has moved s - kBoundaryFade (culling above, which
+      // takes off the reach as well: whatever the reach then, that is sooner).
+      state->clearance[i] = s - kBoundaryFade;
       state->gap[i] = std::abs(cp.signed_distance);
       return -1.0;
     }
     // In the fade zone the gap is measured to the tangent plane, which the facet
     // distance does not bound (a node 0.5 mm beyond the rim and 0.05 mm above the
     // plane is 0.5 mm from the facets). A force needs s < kBoundaryFade and a gap
-    // below the cut-off, so a distance from the facets below their sum: the culling
-    // distance is the facet distance less the fade.
-    state->last_query_distance[i] = cp.signed_distance - kBoundaryFade;
+    // below the reach, so a distance from the facets below their sum and the
+    // offset: the clearance is the facet distance less the fade and the offset.
+    state->clearance[i] = cp.signed_distance - kBoundaryFade - offset;
     const double x = s / kBoundaryFade;
     weight = 1 - x * x * (3 - 2 * x);
     if (ctx.with_stiffness && s > 0) {

@@ -128,7 +128,7 @@ void Visit(A& a, ProximityCounters& c) {
 }
 template <class A>
 void Visit(A& a, MeshContactState& s) {
-  Visit(a, s.hint_triangle), Visit(a, s.last_query_distance), Visit(a, s.last_query_y_A);
+  Visit(a, s.hint_triangle), Visit(a, s.clearance), Visit(a, s.last_query_y_A);
   Visit(a, s.multiplier), Visit(a, s.penalty_scale), Visit(a, s.max_multiplier), Visit(a, s.cluster_far);
   Visit(a, s.cluster_culled_X_AB), Visit(a, s.cluster_spare_motion);
   Visit(a, s.last_X_AB), Visit(a, s.slip_anchor_A), Visit(a, s.has_committed);

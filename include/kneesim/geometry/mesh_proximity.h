@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "kneesim/geometry/distance_bound_grid.h"
+#include "kneesim/geometry/smooth_gap_bound.h"
 #include "kneesim/geometry/triangle_closest_point.h"
 #include "kneesim/geometry/triangle_mesh.h"
 
@@ -101,6 +102,14 @@ class MeshProximity {
   /// A lower bound on the unsigned distance from `p_MP` to the surface, m, in
   /// constant time (DistanceBoundGrid): for culling, where no exact distance is needed.
   double CalcDistanceLowerBound(const Vector3& p_MP) const { return distance_bound_.CalcLowerBound(p_MP); }
+  /// An upper bound on the unsigned distance from `p_MP` to the surface, m: the
+  /// distance to one triangle near it (the distance grid's), which goes to
+  /// `triangle`; infinity (and -1) where the grid has none.
+  double CalcDistanceUpperBound(const Vector3& p_MP, std::int32_t* triangle) const;
+
+  /// How far the smooth surface can lie inside the facets (SmoothGapBound): a point
+  /// whose smooth gap is at most `reach` lies within scale reach + offset of them.
+  const SmoothGapBound& smooth_gap_bound() const { return *smooth_gap_bound_; }
 
   /// Global query through the bounding-volume hierarchy, no hint.
   ClosestPoint FindClosestPointGlobal(const Vector3& p_MP,
@@ -118,8 +127,13 @@ class MeshProximity {
                                       ProximityCounters* counters) const;
   Vector3 CalcFeaturePseudonormal(std::int32_t triangle, TriangleFeature feature) const;
 
+  // Phong shape factor of the smooth surface: 1/2 reproduces the sag of a sphere
+  // through the vertices.
+  static constexpr double kPhongShape = 0.5;
+
   TriangleMesh mesh_;
   DistanceBoundGrid distance_bound_;
+  std::unique_ptr<const SmoothGapBound> smooth_gap_bound_;
   double local_trust_distance_ = 0.0;  // m: farther local answers go global
   std::vector<Vector3> face_normals_;                       // unit
   std::vector<Vector3> vertex_pseudonormals_;               // unit, angle-weighted

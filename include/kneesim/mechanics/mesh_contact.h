@@ -50,9 +50,11 @@ struct ContactRegionSummary {
 /// Mutable state of one contact pair.
 struct MeshContactState {
   std::vector<std::int32_t> hint_triangle;   ///< warm start per node, -1 none
-  /// Signed distance at the last query, m, or a lower bound on the distance (of a
-  /// node known to be outside) where the master's distance bound culled it.
-  std::vector<double> last_query_distance;
+  /// m: the node carries no force while it stays within clearance - scale * reach
+  /// of last_query_y_A (see EvaluateNode): its signed facet distance at the last
+  /// query, or the master's distance bound where that culled it, less the smooth
+  /// surface's offset from the facets (SmoothGapBound) and any boundary fade.
+  std::vector<double> clearance;
   std::vector<Vector3> last_query_y_A;       ///< node position in A at the last query or bound, m
   std::vector<double> multiplier;            ///< augmented-Lagrangian lambda_i, Pa
   double penalty_scale = 1.0;                ///< k_pen / initial k_pen in this sample's updates
@@ -68,7 +70,7 @@ struct MeshContactState {
   bool has_committed = false;                ///< false: no slip history yet (no friction)
   // Results of the last evaluation, per node:
   std::vector<Vector3> y_A;        ///< node position in A, m
-  std::vector<double> gap;         ///< signed gap g_i, m (large positive if not queried)
+  std::vector<double> gap;         ///< signed gap g_i, m (if not queried: its facet distance or clearance, positive)
   std::vector<double> pressure;    ///< p_i, Pa
   std::vector<Vector3> slip_t_A;   ///< tangential friction slip u_t, m, A (0 if no friction)
   std::vector<Vector3> force_B_W;  ///< f_i on B, N, W
