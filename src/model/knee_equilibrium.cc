@@ -80,9 +80,19 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
     d_tendon_tension_.setZero();
   }
   PairWrench pair;
+  // Without stiffness at the last evaluation's poses (the forces after a solve, at
+  // its last iterate), the contacts are not evaluated again: their state and
+  // wrenches are those poses'.
+  const bool contacts_known = !with_stiffness && has_contact_poses_ && X_GF.matrix() == contact_X_GF_.matrix() &&
+                              X_GI.matrix() == contact_X_GI_.matrix() && X_GP.matrix() == contact_X_GP_.matrix();
 
   // Tibio-femoral contact: master femur, nodes on the insert.
-  model_.tibiofemoral_contact().Evaluate(X_GF, X_GI, &state_->tibiofemoral, &pair, with_stiffness);
+  if (contacts_known) {
+    pair.wrench = tibiofemoral_wrench_;
+  } else {
+    model_.tibiofemoral_contact().Evaluate(X_GF, X_GI, &state_->tibiofemoral, &pair, with_stiffness);
+    tibiofemoral_wrench_ = pair.wrench;
+  }
   Scatter(kFemur, kInsertBody, pair, with_stiffness, &wrench_, &stiffness_);
   if (forces) {
     forces->f_contact_on_femur = pair.wrench.segment<3>(3);
@@ -92,7 +102,16 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
 
   // Patello-femoral contact: master the button, nodes on the femur.
   pair.SetZero();
-  model_.patellofemoral_contact().Evaluate(X_GP, X_GF, &state_->patellofemoral, &pair, with_stiffness);
+  if (contacts_known) {
+    pair.wrench = patellofemoral_wrench_;
+  } else {
+    model_.patellofemoral_contact().Evaluate(X_GP, X_GF, &state_->patellofemoral, &pair, with_stiffness);
+    patellofemoral_wrench_ = pair.wrench;
+    has_contact_poses_ = true;
+    contact_X_GF_ = X_GF;
+    contact_X_GI_ = X_GI;
+    contact_X_GP_ = X_GP;
+  }
   Scatter(kPatella, kFemur, pair, with_stiffness, &wrench_, &stiffness_);
   if (forces) {
     forces->patellofemoral = model_.patellofemoral_contact().Summarise(X_GP, state_->patellofemoral)[0];
@@ -205,9 +224,12 @@ Eigen::VectorXd KneeEquilibrium::CalcFlowSigns() {
 
 bool KneeEquilibrium::CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F) {
   // With the stiffness: Newton asks for the Jacobian at the accepted trial point,
-  // which is nearly always the last residual's point (see CalcJacobian).
-  Evaluate(u, true, nullptr);
-  stiffness_u_ = u;
+  // which is nearly always the last residual's point (see CalcJacobian). At that
+  // point again (the solver's check of its answer) the workspace holds.
+  if (!IsWorkspaceAt(u)) {
+    Evaluate(u, true, nullptr);
+    stiffness_u_ = u;
+  }
   const Vector3 m_F = wrench_.segment<3>(0);
   const Vector3 a = RotZ(u(kPsi)) * Vector3::UnitY();
   F->resize(kSize);
@@ -221,7 +243,7 @@ bool KneeEquilibrium::CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F)
 }
 
 bool KneeEquilibrium::CalcJacobian(const Eigen::VectorXd& u, Eigen::MatrixXd* J) {
-  if (stiffness_u_.size() != u.size() || stiffness_u_ != u) {
+  if (!IsWorkspaceAt(u)) {
     Evaluate(u, true, nullptr);
     stiffness_u_ = u;
   }

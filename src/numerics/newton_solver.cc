@@ -140,7 +140,8 @@ NewtonReport NewtonSolver::Solve(NonlinearSystem& system, Eigen::VectorXd* u,
   KINGetNumNonlinSolvIters(m.kinsol, &iterations);
   report.iterations = int(iterations);
   *u = Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(m.u), m.n);
-  // The residual at the returned iterate, measured here rather than trusted.
+  // The residual at the returned iterate, measured here rather than trusted (a
+  // system may answer from its evaluation at that very point).
   Eigen::VectorXd F(m.n);
   if (system.CalcResidual(*u, &F) && F.allFinite()) {
     report.residual_norm = (fs.array() * F.array()).abs().maxCoeff();

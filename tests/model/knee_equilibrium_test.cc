@@ -46,5 +46,47 @@ TEST_CASE("Knee equilibrium Jacobian matches central finite differences", "[mode
   CHECK((analytic_scaled - numeric_scaled).norm() < 1e-3 * analytic_scaled.norm());
 }
 
+TEST_CASE("Knee equilibrium answers a repeated point from its last evaluation: the same residual and forces as a "
+          "fresh evaluation, and a new split is not answered from the old one",
+          "[model]") {
+  const KneeModel model(Size4Implant(), KneeParameters());
+  const QuasiStaticCycleSolver solver(model);
+  KneeState state = test::MakeLoadedState(solver);
+  LoadSplit split;
+  split.f_ground = 490.5;
+  split.tendon_tension_target = 200;
+  KneeState fresh_state = state;
+  KneeEquilibrium equilibrium(model, &state, split);
+  const Eigen::VectorXd u = equilibrium.GetUnknowns();
+  Eigen::VectorXd F, F_again;
+  REQUIRE(equilibrium.CalcResidual(u, &F));
+  REQUIRE(equilibrium.CalcResidual(u, &F_again));
+  CHECK(F_again == F);
+  // The forces at that configuration, after the residual there (contacts not
+  // evaluated again) and from a fresh equilibrium (evaluated).
+  equilibrium.SetFromUnknowns(u);
+  const KneeForces reused = equilibrium.CalcForces();
+  fresh_state.q = state.q;
+  KneeEquilibrium fresh(model, &fresh_state, split);
+  const KneeForces evaluated = fresh.CalcForces();
+  REQUIRE(evaluated.f_contact_on_femur.norm() > 100.0);
+  CHECK(reused.f_contact_on_femur == evaluated.f_contact_on_femur);
+  CHECK(reused.m_contact_on_femur_O == evaluated.m_contact_on_femur_O);
+  CHECK(reused.patellofemoral.f_B_W == evaluated.patellofemoral.f_B_W);
+  CHECK(reused.tibial_regions[0].normal_force == evaluated.tibial_regions[0].normal_force);
+  // Another split at the same point: the residual takes its ground reaction.
+  const Eigen::VectorXd u2 = equilibrium.GetUnknowns();
+  REQUIRE(equilibrium.CalcResidual(u2, &F));
+  LoadSplit other = split;
+  other.f_ground = 600.0;
+  equilibrium.SetSplit(other);
+  Eigen::VectorXd F_other, F_other_fresh;
+  REQUIRE(equilibrium.CalcResidual(u2, &F_other));
+  KneeEquilibrium other_fresh(model, &fresh_state, other);
+  REQUIRE(other_fresh.CalcResidual(other_fresh.GetUnknowns(), &F_other_fresh));
+  CHECK((F_other - F_other_fresh).norm() < 1e-9 * F_other_fresh.norm());
+  CHECK((F_other - F).norm() > 1.0);
+}
+
 }  // namespace kneesim
 

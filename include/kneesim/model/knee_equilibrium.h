@@ -61,8 +61,12 @@ class KneeEquilibrium : public NonlinearSystem {
   bool CalcResidual(const Eigen::VectorXd& u, Eigen::VectorXd* F) override;
   bool CalcJacobian(const Eigen::VectorXd& u, Eigen::MatrixXd* J) override;
 
-  /// Replaces the split (the dynamic mode moves it through a sample interval).
-  void SetSplit(const LoadSplit& split) { split_ = split; }
+  /// Replaces the split (the dynamic mode moves it through a sample interval). The
+  /// workspace's wrench holds the old split's force: it is spent.
+  void SetSplit(const LoadSplit& split) {
+    split_ = split;
+    stiffness_u_.resize(0);
+  }
   const LoadSplit& split() const { return split_; }
 
   /// Unknowns of the state's current configuration (v = 0).
@@ -72,7 +76,8 @@ class KneeEquilibrium : public NonlinearSystem {
   /// Scales for Newton: 1/typical unknown, and 1/tolerance per equation.
   void CalcScales(Eigen::VectorXd* u_scale, Eigen::VectorXd* f_scale) const;
 
-  /// Forces at the state's configuration (evaluates everything once).
+  /// Forces at the state's configuration (evaluates everything once; the contacts
+  /// only if the last evaluation was at other poses).
   KneeForces CalcForces();
 
   /// Signs s of the stable pseudo-time flow du/dtau = s F for the
@@ -98,6 +103,12 @@ class KneeEquilibrium : public NonlinearSystem {
   Eigen::Matrix<double, 1, 18> d_tendon_tension_;
   double tendon_tension_ = 0.0;
   Eigen::VectorXd stiffness_u_;  // the point of the last evaluation with stiffness, or empty
+  bool IsWorkspaceAt(const Eigen::VectorXd& u) const { return stiffness_u_.size() == u.size() && stiffness_u_ == u; }
+  // The poses of the last contact evaluation and its two pair wrenches: the
+  // contacts' state holds that evaluation, so at the same poses its wrenches hold.
+  bool has_contact_poses_ = false;
+  RigidTransform contact_X_GF_, contact_X_GI_, contact_X_GP_;
+  Eigen::Matrix<double, 12, 1> tibiofemoral_wrench_, patellofemoral_wrench_;
 };
 
 }  // namespace kneesim
