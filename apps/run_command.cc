@@ -38,6 +38,9 @@ void Run(const RunOptions& o) {
   RunRequest request = BuildRunRequest(o);
   request.output_dir = o.out.empty() ? std::filesystem::path("results") / request.activity : std::filesystem::path(o.out);
   request.resume = o.resume;
+  if (!(o.checkpoint_every_s >= 0))
+    throw InputError("--checkpoint-every-s", std::to_string(o.checkpoint_every_s), "must be >= 0");
+  request.checkpoint_interval_s = o.checkpoint_every_s;
   if (o.vtk_every < 0) throw InputError("--vtk-every", std::to_string(o.vtk_every), "must be >= 1");
   // Every 10th sample unless asked: a frame of the built-in implant is about 1 MB.
   if (o.vtk || o.vtk_every > 0) request.vtk_every_samples = o.vtk_every > 0 ? o.vtk_every : 10;
@@ -113,6 +116,10 @@ void AddRunCommand(CLI::App& app) {
   run->add_flag("--resume", options->resume,
                 "continue the run in --out from its checkpoint (a run killed or failed partway); the same "
                 "implant, loads and model parameters are needed, solver.* settings may differ");
+  run->add_option("--checkpoint-every-s", options->checkpoint_every_s,
+                  "least wall time between checkpoints (OUT/checkpoint.bin, for --resume; written every 20 samples "
+                  "once that has passed), s; 0: every 20 samples")
+      ->capture_default_str();
   run->callback([options] { Run(*options); });
 }
 

@@ -27,6 +27,7 @@ struct RunOptions {
   bool vtk = false;     ///< kneesim run only
   bool plot = false;    ///< kneesim run only
   int vtk_every = 0;    ///< kneesim run only; 0: every sample when vtk
+  double checkpoint_every_s = kDefaultCheckpointInterval_s;  ///< kneesim run only
 };
 
 /// Registers the shared options on `command` (everything but --out).

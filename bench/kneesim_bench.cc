@@ -214,15 +214,15 @@ void BenchCycle(const std::string& name, const ImplantDescription& implant, cons
     std::printf("%-18s knee bend, %s closest-point queries per cycle: local %lld, walk steps %lld, global %lld\n",
                 name.c_str(), pair, (long long)c.local_queries, (long long)c.walk_steps, (long long)c.global_queries);
   }
-  // What a run pays for its checkpoints (kCheckpointIntervalSamples): one with every
-  // sample of the cycle, written and read back.
+  // What a run pays for its checkpoints (kDefaultCheckpointInterval_s): one with
+  // every sample of the cycle, written and read back.
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "kneesim-bench-checkpoint.bin";
   const double write_s = TimePerCall([&] { WriteRunCheckpoint(path, checkpoint); }, 0.5);
   const double read_s = TimePerCall([&] { ReadRunCheckpoint(path); }, 0.5);
-  std::printf("%-18s checkpoint of %d samples: %.1f MB, write %.1f ms, read %.1f ms; every %d samples that is "
-              "%.2f %% of the cycle time\n",
+  std::printf("%-18s checkpoint of %d samples: %.1f MB, write %.1f ms, read %.1f ms; one every %.0f s of wall time "
+              "is at most %.2f %% of it\n",
               name.c_str(), samples, std::filesystem::file_size(path) / 1e6, 1e3 * write_s, 1e3 * read_s,
-              kCheckpointIntervalSamples, 100 * write_s / kCheckpointIntervalSamples / (t / std::max(1, samples)));
+              kDefaultCheckpointInterval_s, 100 * write_s / kDefaultCheckpointInterval_s);
   std::filesystem::remove(path);
 }
 

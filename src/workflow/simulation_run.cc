@@ -117,6 +117,7 @@ RunOutcome RunSimulation(const RunRequest& request) {
   std::unique_ptr<KneeVtkWriter> vtk;
   if (request.vtk_every_samples > 0)
     vtk = std::make_unique<KneeVtkWriter>(model, request.output_dir / "vtk", request.vtk_every_samples);
+  auto last_checkpoint = std::chrono::steady_clock::now();
   try {
     solver->SolveCycle(
         request.loads, &state,
@@ -124,7 +125,12 @@ RunOutcome RunSimulation(const RunRequest& request) {
           writer.Append(result);
           results.push_back(result);
           if (vtk) vtk->WriteFrame(result, state, results);
-          if (results.size() % kCheckpointIntervalSamples == 0) WriteRunCheckpoint(checkpoint_path, checkpoint);
+          const auto now = std::chrono::steady_clock::now();
+          if (results.size() % kCheckpointIntervalSamples == 0 &&
+              std::chrono::duration<double>(now - last_checkpoint).count() >= request.checkpoint_interval_s) {
+            WriteRunCheckpoint(checkpoint_path, checkpoint);
+            last_checkpoint = now;
+          }
           if (request.on_progress) request.on_progress(result, int(results.size()), total);
         },
         outcome.first_sample_solved);

@@ -58,11 +58,11 @@ pid_t StartRun(const fs::path& out, bool resume) {
   if (pid == 0) {
     const std::string loads = ShortLoads().string(), folder = out.string();
     if (resume)
-      ::execl(KNEESIM_CLI_PATH, KNEESIM_CLI_PATH, "run", "--quiet", "--loads", loads.c_str(), "--out",
-              folder.c_str(), "--resume", static_cast<char*>(nullptr));
+      ::execl(KNEESIM_CLI_PATH, KNEESIM_CLI_PATH, "run", "--quiet", "--checkpoint-every-s", "0", "--loads",
+              loads.c_str(), "--out", folder.c_str(), "--resume", static_cast<char*>(nullptr));
     else
-      ::execl(KNEESIM_CLI_PATH, KNEESIM_CLI_PATH, "run", "--quiet", "--loads", loads.c_str(), "--out",
-              folder.c_str(), static_cast<char*>(nullptr));
+      ::execl(KNEESIM_CLI_PATH, KNEESIM_CLI_PATH, "run", "--quiet", "--checkpoint-every-s", "0", "--loads",
+              loads.c_str(), "--out", folder.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   return pid;

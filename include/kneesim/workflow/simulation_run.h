@@ -22,6 +22,16 @@ struct InputFile {
   std::string path;  ///< as given, or a built-in name
 };
 
+/// The run writes output_dir/checkpoint.bin after every kCheckpointIntervalSamples-th
+/// sample once at least RunRequest::checkpoint_interval_s of wall time has passed
+/// since the last one (or the start), and after the last good sample when one
+/// fails; it removes it when the run completes. A killed run loses at most about
+/// that much work. Measured (kneesim_bench): a checkpoint holding the whole knee
+/// bend is 3.8 MB and takes about 10 ms to write; every 20 samples regardless of
+/// time, as before, it grew with the run and cost a tenth of a 2 s knee bend.
+constexpr int kCheckpointIntervalSamples = 20;
+constexpr double kDefaultCheckpointInterval_s = 10.0;
+
 struct RunRequest {
   ImplantDescription implant;
   LoadSeries loads;
@@ -36,17 +46,13 @@ struct RunRequest {
   /// Continue from output_dir/checkpoint.bin instead of starting over (see
   /// RunSimulation).
   bool resume = false;
+  /// Least wall time between checkpoints, s (0: every kCheckpointIntervalSamples).
+  double checkpoint_interval_s = kDefaultCheckpointInterval_s;
   /// Write ParaView files of every this many samples into output_dir/vtk (0: none);
   /// see KneeVtkWriter.
   int vtk_every_samples = 0;
 };
 
-/// The run writes output_dir/checkpoint.bin after every this many samples, and after
-/// the last good sample when one fails; it removes it when the run completes.
-/// Measured (kneesim_bench): a checkpoint holding the whole knee bend is 3.8 MB and
-/// takes about 8 ms to write, 9 % of the time of the 20 samples between checkpoints
-/// at the cycle's end (about half that on average over a cycle, as it grows).
-constexpr int kCheckpointIntervalSamples = 20;
 
 struct RunOutcome {
   bool complete = false;
