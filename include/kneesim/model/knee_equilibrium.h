@@ -54,7 +54,10 @@ class KneeEquilibrium : public NonlinearSystem {
                        kPatellaRotation = 8, kQuadriceps = 11;
 
   /// Works on `state` (its configuration is the linearisation base and receives the
-  /// solution through SetFromUnknowns) for the given split.
+  /// solution through SetFromUnknowns) for the given split. It answers a point it
+  /// evaluated last from that evaluation, so the state's contacts must not change
+  /// otherwise while it lives: a commit, a multiplier update or a restore of the
+  /// state calls for a new KneeEquilibrium.
   KneeEquilibrium(const KneeModel& model, KneeState* state, const LoadSplit& split);
 
   int size() const override { return kSize; }
