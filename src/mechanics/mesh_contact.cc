@@ -72,6 +72,7 @@ MeshContactState MeshContactPair::MakeState() const {
   s.last_query_y_A.assign(n, Vector3::Zero());
   s.multiplier.assign(n, 0.0);
   s.slip_anchor_A.assign(n, Vector3::Zero());
+  s.anchor_kept.assign(n, 0);
   s.slip_t_A.assign(n, Vector3::Zero());
   s.y_A.assign(n, Vector3::Zero());
   s.gap.assign(n, 0.0);
@@ -261,7 +262,9 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
     K_A = n * dN_dy.transpose() + normal_force * N_y;
   }
   if (ctx.friction) {
-    const Vector3 u = y - state->slip_anchor_A[i];
+    const Vector3 anchor =
+        state->anchor_kept[i] ? state->slip_anchor_A[i] : Vector3(state->committed_X_AB * p_BN_[i]);
+    const Vector3 u = y - anchor;
     const double un = n.dot(u);
     const Vector3 u_t = u - un * n;
     state->slip_t_A[i] = u_t;
@@ -337,15 +340,13 @@ double MeshContactPair::UpdateMultipliers(MeshContactState* state) const {
 }
 
 void MeshContactPair::CommitConfiguration(MeshContactState* state) const {
-  for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
-    if (!state->cluster_far[c]) continue;
-    // Skipped nodes were not placed at the last evaluation: place them now.
-    for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k)
-      state->y_A[cluster_nodes_[k]] = state->last_X_AB * p_BN_[cluster_nodes_[k]];
-  }
+  // A node in contact keeps its retained slip; every other node's anchor is its
+  // place at this configuration, which the committed pose gives.
+  state->committed_X_AB = state->last_X_AB;
   for (std::size_t i = 0; i < p_BN_.size(); ++i) {
     const bool stuck = state->has_committed && state->pressure[i] > 0;
-    state->slip_anchor_A[i] = state->y_A[i] - (stuck ? friction_law_.RetainSlip(state->slip_t_A[i]) : Vector3::Zero());
+    state->anchor_kept[i] = stuck;
+    if (stuck) state->slip_anchor_A[i] = state->y_A[i] - friction_law_.RetainSlip(state->slip_t_A[i]);
   }
   state->has_committed = true;
   state->penalty_scale = 1.0;

@@ -64,7 +64,8 @@ void AddMasterValues(const MeshContactPair& pair, const MeshContactState& s, Sur
     const std::int32_t t = s.hint_triangle[i];
     if (t < 0) continue;  // never queried: far from the master all along
     const Vector3 &a = mesh.vertex(t, 0), &b = mesh.vertex(t, 1), &c = mesh.vertex(t, 2);
-    const Vector3 q = CalcClosestPointOnTriangle(s.y_A[i], a, b, c).first;
+    const Vector3 y_A = s.last_X_AB * pair.node_positions_B()[i];  // y_A is stale in skipped clusters
+    const Vector3 q = CalcClosestPointOnTriangle(y_A, a, b, c).first;
     const Vector3 w = CalcBarycentric(q, a, b, c);
     for (int k = 0; k < 3; ++k) {
       const std::int32_t vertex = mesh.triangles[t][k];

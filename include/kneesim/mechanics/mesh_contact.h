@@ -66,10 +66,15 @@ struct MeshContactState {
   std::vector<RigidTransform> cluster_culled_X_AB;
   std::vector<double> cluster_spare_motion;
   RigidTransform last_X_AB = RigidTransform::Identity();  ///< pose of B in A at the last evaluation
-  std::vector<Vector3> slip_anchor_A;        ///< friction slip is measured from here, A, m
+  /// Friction slip is measured from each node's anchor: slip_anchor_A (A, m) for a
+  /// node that kept slip at the last commit (anchor_kept), otherwise its place then,
+  /// committed_X_AB * p_B (so a commit writes only the nodes in contact).
+  std::vector<Vector3> slip_anchor_A;
+  std::vector<char> anchor_kept;
+  RigidTransform committed_X_AB = RigidTransform::Identity();
   bool has_committed = false;                ///< false: no slip history yet (no friction)
   // Results of the last evaluation, per node:
-  std::vector<Vector3> y_A;        ///< node position in A, m
+  std::vector<Vector3> y_A;        ///< node position in A, m (stale in skipped clusters: last_X_AB * p_B)
   std::vector<double> gap;         ///< signed gap g_i, m (if not queried: its facet distance or clearance, positive)
   std::vector<double> pressure;    ///< p_i, Pa
   std::vector<Vector3> slip_t_A;   ///< tangential friction slip u_t, m, A (0 if no friction)
