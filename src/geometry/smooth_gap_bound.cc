@@ -53,7 +53,7 @@ SmoothGapBound::SmoothGapBound(const TriangleMesh& mesh, const std::vector<Vecto
     }
     o *= shape_factor;
     const double inverse_c = c > 0 ? 1.0 / c : std::numeric_limits<double>::infinity();
-    offset[t] = o * inverse_c;
+    offset[t] = c > 0 ? o / c : std::numeric_limits<double>::infinity();  // not o * inf, NaN where o = 0
     scale_ = std::max(scale_, inverse_c);
     global_offset_ = std::max(global_offset_, offset[t]);
   }

@@ -90,6 +90,7 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
   if (contacts_known) {
     pair.wrench = tibiofemoral_wrench_;
   } else {
+    has_contact_poses_ = false;  // until both pairs hold these poses
     model_.tibiofemoral_contact().Evaluate(X_GF, X_GI, &state_->tibiofemoral, &pair, with_stiffness);
     tibiofemoral_wrench_ = pair.wrench;
   }
