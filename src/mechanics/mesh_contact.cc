@@ -156,16 +156,16 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
   // the distance from the smooth surface at which its pressure starts.
   const SmoothGapBound& gap_bound = master_->smooth_gap_bound();
   const double reach = gap_bound.scale() * ctx.normal_law.CalcPressureReach(state->multiplier[i]);
-  // The spare motion is measured against the reach at the sample's first penalty,
-  // the largest (the ramp only raises the penalty within a sample, the commit resets
-  // it), so that it holds across samples; a culled node's multiplier only falls (to
-  // its zero pressure, at the next update).
-  const double widest_reach = gap_bound.scale() * normal_law_.CalcPressureReach(state->multiplier[i]);
+  // The spare motion (returned for a culled node) is measured against the reach at
+  // the sample's first penalty, the largest (the ramp only raises the penalty within
+  // a sample, the commit resets it), so that it holds across samples; a culled
+  // node's multiplier only falls (to its zero pressure, at the next update).
+  auto widest_reach = [&] { return gap_bound.scale() * normal_law_.CalcPressureReach(state->multiplier[i]); };
   if (state->hint_triangle[i] >= 0 && state->clearance[i] > reach) {
     const double moved = (y - state->last_query_y_A[i]).norm();
     if (moved < state->clearance[i] - reach) {
       state->gap[i] = state->clearance[i];
-      return state->clearance[i] - widest_reach - moved;
+      return state->clearance[i] - widest_reach() - moved;
     }
     // Beyond that ball the master's distance bound may still keep the node out of
     // reach: farther than the reach, the fade beyond a boundary and the offset of
@@ -185,7 +185,7 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
         state->last_query_y_A[i] = y;
         state->clearance[i] = bound;
         state->gap[i] = bound;
-        return bound - widest_reach;
+        return bound - widest_reach();
       }
     }
   }
