@@ -46,6 +46,7 @@ add_library(kneesim
   model/knee_model.cc
   model/load_split.cc
   model/knee_equilibrium.cc
+  model/knee_state_snapshot.cc
   model/knee_dynamics.cc
   # solvers: quasi-static and dynamic cycle solvers
   solvers/cycle_solver.cc

@@ -64,6 +64,31 @@ MeshContactPair::MeshContactPair(std::shared_ptr<const MeshProximity> master_A,
   master_box_half_A_ = 0.5 * (hi - lo);
 }
 
+MeshContactHistory CopyContactHistory(const MeshContactState& state) {
+  static_assert(sizeof(MeshContactState) == 656, "MeshContactState changed: is its new field history?");
+  MeshContactHistory h;
+  h.multiplier = state.multiplier;
+  h.penalty_scale = state.penalty_scale;
+  h.max_multiplier = state.max_multiplier;
+  h.slip_anchor_A = state.slip_anchor_A;
+  h.anchor_kept = state.anchor_kept;
+  h.committed_X_AB = state.committed_X_AB;
+  h.has_committed = state.has_committed;
+  return h;
+}
+
+void RestoreContactHistory(const MeshContactHistory& history, MeshContactState* state) {
+  state->multiplier = history.multiplier;
+  state->penalty_scale = history.penalty_scale;
+  state->max_multiplier = history.max_multiplier;
+  state->slip_anchor_A = history.slip_anchor_A;
+  state->anchor_kept = history.anchor_kept;
+  state->committed_X_AB = history.committed_X_AB;
+  state->has_committed = history.has_committed;
+  // A cluster marked far keeps its zero results, as no evaluation has visited it since.
+  std::fill(state->cluster_spare_motion.begin(), state->cluster_spare_motion.end(), -1.0);
+}
+
 MeshContactState MeshContactPair::MakeState() const {
   const std::size_t n = p_BN_.size();
   MeshContactState s;

@@ -10,14 +10,14 @@ namespace kneesim {
 SampleResult SolveWithCutbacks(const LoadSample& previous, const LoadSample& load,
                                std::initializer_list<int> substep_counts, KneeState* state,
                                const std::function<SampleResult(const LoadSample& from, const LoadSample& to,
-                                                                bool last, const KneeState* start)>& solve_step) {
-  const KneeState start = *state;
+                                                                bool last, const KneeStateSnapshot* start)>& solve_step) {
+  const KneeStateSnapshot start(*state);
   try {
     return solve_step(previous, load, true, &start);
   } catch (const NumericalError& first_failure) {
     std::string tried;
     for (int substeps : substep_counts) {
-      *state = start;
+      start.RestoreTo(state);
       try {
         for (int k = 1; k < substeps; ++k)
           solve_step(InterpolateLoadSample(previous, load, double(k - 1) / substeps),
@@ -30,7 +30,7 @@ SampleResult SolveWithCutbacks(const LoadSample& previous, const LoadSample& loa
         tried += (tried.empty() ? "" : ", ") + std::to_string(substeps);
       }
     }
-    *state = start;
+    start.RestoreTo(state);
     throw NumericalError(std::string(first_failure.what()) + "; then " + tried + " substeps from the previous sample");
   }
 }

@@ -90,14 +90,14 @@ SampleResult DynamicCycleSolver::SolveSampleWithCutbacks(int index, const LoadSa
   // own interpolated target, with friction committed at each, as the quasi-static
   // solver's cutbacks do.
   return SolveWithCutbacks(previous, load, {2, 4}, state,
-                           [&](const LoadSample& from, const LoadSample& to, bool last, const KneeState* start) {
+                           [&](const LoadSample& from, const LoadSample& to, bool last, const KneeStateSnapshot* start) {
                              return SolveSample(index, from, to, last && has_moments, state, start);
                            });
 }
 
 SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previous, const LoadSample& load,
                                              bool has_moments, KneeState* state,
-                                             const KneeState* state_copy) const {
+                                             const KneeStateSnapshot* state_copy) const {
   const auto start = std::chrono::steady_clock::now();
   const KneeParameters& p = model_.parameters();
   if (!(load.time > previous.time)) {
@@ -107,10 +107,10 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
     throw NumericalError(s.str());
   }
   // Each shooting pass starts from the interval's start state.
-  std::optional<KneeState> own_copy;
+  std::optional<KneeStateSnapshot> own_copy;
   if (!state_copy) state_copy = &own_copy.emplace(*state);
-  const KneeState& start_state = *state_copy;
-  const KneeConfiguration& q_last = start_state.q;
+  const KneeStateSnapshot& start_state = *state_copy;
+  const KneeConfiguration& q_last = start_state.q();
 
   KneeInterval interval;
   interval.t0 = previous.time;
@@ -124,7 +124,7 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
                                   p.split.ground_reaction, p.patellar_tendon.minimum_tension);
   interval.quadriceps_tension0 = q_last.quadriceps_tension;
   double tension1 = q_last.quadriceps_tension;
-  if (state->solved_samples >= 2) tension1 += q_last.quadriceps_tension - start_state.q_before.quadriceps_tension;
+  if (state->solved_samples >= 2) tension1 += q_last.quadriceps_tension - start_state.q_before().quadriceps_tension;
 
   SampleResult result = MakeSampleResult(index, load, has_moments);
   SolverDiagnostics& diag = result.diagnostics;
@@ -133,7 +133,7 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
   double tendon_error = 0.0;
   double last_tension = 0.0, last_error = 0.0;  // the pass before, for the secant
   for (int pass = 0;; ++pass) {
-    if (pass > 0) *state = start_state;
+    if (pass > 0) start_state.RestoreTo(state);
     interval.quadriceps_tension1 = tension1;
     KneeDynamics dynamics(model_, state, interval);
     ImplicitIntegrator& integrator = pass < kTightPass ? *integrator_ : *tight_integrator_;
@@ -158,7 +158,7 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
       diagnostic_sink_(line.str());
     }
     if (!report.success) {
-      *state = start_state;
+      start_state.RestoreTo(state);
       std::ostringstream s;
       s << DescribeSample(index, load) << ": the time integration failed at " << report.t_reached
         << " s: " << report.message << " (shooting pass " << pass << ", quadriceps " << tension1 << " N)";
@@ -166,7 +166,7 @@ SampleResult DynamicCycleSolver::SolveSample(int index, const LoadSample& previo
     }
     if (std::abs(tendon_error) <= p.solver.force_tolerance) break;
     if (pass + 1 >= kMaxShootingPasses || !(slope > 0) || !std::isfinite(slope)) {
-      *state = start_state;
+      start_state.RestoreTo(state);
       std::ostringstream s;
       s << DescribeSample(index, load) << ": the patellar tendon carries " << tendon_error
         << " N more than the split's target " << interval.split1.tendon_tension_target << " N after "

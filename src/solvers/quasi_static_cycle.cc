@@ -401,7 +401,7 @@ SampleResult QuasiStaticCycleSolver::SolveSampleWithCutbacks(int index, const Lo
   // posterior condyles' centre, each 0.3 deg of deep flexion moves the contact by tens
   // of micrometres, kilonewtons on the polyethylene.
   return SolveWithCutbacks(previous, load, {2, 4, 8}, state,
-                           [&](const LoadSample&, const LoadSample& to, bool last, const KneeState*) {
+                           [&](const LoadSample&, const LoadSample& to, bool last, const KneeStateSnapshot*) {
                              return SolveSample(index, to, last && has_moments, state);
                            });
 }

@@ -299,6 +299,61 @@ TEST_CASE("Culling hides no force when a whole cluster is skipped: a cluster cul
   }
 }
 
+TEST_CASE("A restored contact history evaluates as a full copy of the state would, also where the attempt "
+          "given up culled a whole cluster that the restored multipliers reach",
+          "[mechanics][contact]") {
+  // A solve that fails gets back the multipliers and anchors (RestoreContactHistory)
+  // but keeps the caches its attempt left. Here the attempt lifted the block 1.5 mm
+  // off the plane and its multiplier update zeroed the multipliers, so the cluster was
+  // culled with a spare motion measured against no reach, and then skipped. The
+  // restored multipliers (10 MPa, penalty 10 GPa/m: a reach of 1 mm) press it at
+  // 0.5 mm, 1 mm from there; a kept spare motion would hide that force.
+  const auto plane = std::make_shared<MeshProximity>(test::MakeSquarePatch(0.01, 10));
+  TriangleMesh nodes = test::MakeSquarePatch(3.6e-3, 6, 0.0, /*up=*/false);
+  const Vector3 c_B(2e-3, 2e-3, 0.0);  // inside one 4 mm cluster cell
+  for (Vector3& v : nodes.vertices) v += c_B;
+  NormalContactLaw law;  // augmented Lagrangian
+  law.penalty = 1e10;
+  FrictionLaw friction;
+  friction.coefficient = 0.3;
+  const MeshContactPair pair(plane, nodes, law, friction);
+  MeshContactState state = pair.MakeState();
+  REQUIRE(state.cluster_far.size() == 1);
+  const RigidTransform X_pressed = Pose(Matrix3::Identity(), Vector3(1.3e-4, 0.7e-4, -1e-4));
+  const RigidTransform X_lifted = Pose(Matrix3::Identity(), Vector3(1.1e-4, 0.9e-4, 1.5e-3));
+  const RigidTransform X_near = Pose(Matrix3::Identity(), Vector3(1.1e-4, 0.9e-4, 5e-4));
+  PairWrench scratch;
+  pair.Evaluate(RigidTransform::Identity(), X_pressed, &state, &scratch, false);
+  pair.CommitConfiguration(&state);  // friction anchors at the pressed pose
+  std::fill(state.multiplier.begin(), state.multiplier.end(), 1e7);
+  state.max_multiplier = 1e7;
+
+  const MeshContactState full_copy = state;
+  const MeshContactHistory history = CopyContactHistory(state);
+  // The attempt: lifted, multipliers updated to its zero pressures, then culled and skipped.
+  pair.Evaluate(RigidTransform::Identity(), X_lifted, &state, &scratch, false);
+  pair.UpdateMultipliers(&state);
+  REQUIRE(state.max_multiplier == 0.0);
+  for (int k = 0; k < 2; ++k) pair.Evaluate(RigidTransform::Identity(), X_lifted, &state, &scratch, false);
+  REQUIRE(state.cluster_far[0] == 1);
+
+  RestoreContactHistory(history, &state);
+  CHECK(state.multiplier == full_copy.multiplier);
+  CHECK(state.slip_anchor_A == full_copy.slip_anchor_A);
+  CHECK(state.anchor_kept == full_copy.anchor_kept);
+  CHECK(state.committed_X_AB.matrix() == full_copy.committed_X_AB.matrix());
+  MeshContactState expected_state = full_copy;
+  for (const RigidTransform& X : {X_near, X_pressed}) {
+    PairWrench restored, expected;
+    pair.Evaluate(RigidTransform::Identity(), X, &state, &restored, true);
+    pair.Evaluate(RigidTransform::Identity(), X, &expected_state, &expected, true);
+    REQUIRE(expected.wrench(11) > 1.0);  // pressed by the multipliers' reach
+    CHECK((restored.wrench - expected.wrench).norm() <= 1e-12 * expected.wrench.norm());
+    CHECK((restored.stiffness - expected.stiffness).norm() <= 1e-12 * expected.stiffness.norm());
+    CHECK(state.pressure == expected_state.pressure);
+  }
+}
+
 TEST_CASE("Contact tangent stiffness matches central finite differences",
           "[mechanics][contact]") {
   // Two set-ups: a finely meshed sphere on a plane of nodes (closest points on faces);

@@ -27,11 +27,10 @@ struct FakeStepper {
   KneeState* state;
   std::vector<StepRecord> calls;
 
-  SampleResult operator()(const LoadSample& from, const LoadSample& to, bool last, const KneeState* start) {
+  SampleResult operator()(const LoadSample& from, const LoadSample& to, bool last, const KneeStateSnapshot* start) {
     calls.push_back({from.time, to.time, last, start != nullptr});
     if (start) {  // the copy is of the state the step starts from
-      REQUIRE(start->q.flexion == state->q.flexion);
-      REQUIRE(start->solved_samples == state->solved_samples);
+      REQUIRE(start->q().flexion == state->q.flexion);
     }
     REQUIRE(state->q.flexion == Approx(from.flexion).margin(1e-15));  // each substep from the last one's end
     if (to.time - from.time > max_step_s * (1 + 1e-12)) {

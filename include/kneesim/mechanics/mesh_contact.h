@@ -82,6 +82,29 @@ struct MeshContactState {
   ProximityCounters counters;
 };
 
+/// The part of a MeshContactState that is the contact's history: what a failed solve
+/// must get back (multipliers, friction anchors), about a fifth of the state. The rest
+/// is caches and the last evaluation's results.
+struct MeshContactHistory {
+  std::vector<double> multiplier;
+  double penalty_scale = 1.0;
+  double max_multiplier = 0.0;
+  std::vector<Vector3> slip_anchor_A;
+  std::vector<char> anchor_kept;
+  RigidTransform committed_X_AB = RigidTransform::Identity();
+  bool has_committed = false;
+};
+
+MeshContactHistory CopyContactHistory(const MeshContactState& state);
+
+/// Puts `history` back into `state`. The per-node caches stay: a hint is only a warm
+/// start, and a clearance is a statement about the geometry (how far a node was from
+/// the facets) that holds whatever the history. The whole-cluster culling is
+/// forgotten, as its spare motions were measured against the multipliers' reach; so
+/// the next evaluation visits every cluster in reach and rewrites its nodes' results
+/// (until then they are the last evaluation's, at last_X_AB).
+void RestoreContactHistory(const MeshContactHistory& history, MeshContactState* state);
+
 class MeshContactPair {
  public:
   /// `master_A`: A's surface in A's frame. `nodes_B`: B's articular mesh in B's frame

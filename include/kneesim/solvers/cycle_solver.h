@@ -11,6 +11,7 @@
 #include "kneesim/loads/load_series.h"
 #include "kneesim/model/knee_model.h"
 #include "kneesim/model/knee_state.h"
+#include "kneesim/model/knee_state_snapshot.h"
 #include "kneesim/solvers/sample_result.h"
 
 namespace kneesim {
@@ -41,7 +42,7 @@ class CycleSolver {
 };
 
 /// Solves one sample step from `previous` to `load` by `solve_step(from, to, last,
-/// start)` (`last`: the step ends at `load`; `start`: a copy of the state the step
+/// start)` (`last`: the step ends at `load`; `start`: a snapshot of the state the step
 /// starts from, which the step may restore from, or null), and where that throws
 /// NumericalError, again in
 /// each of `substep_counts` interpolated substeps from the state before it, as a finer
@@ -52,7 +53,7 @@ class CycleSolver {
 SampleResult SolveWithCutbacks(const LoadSample& previous, const LoadSample& load,
                                std::initializer_list<int> substep_counts, KneeState* state,
                                const std::function<SampleResult(const LoadSample& from, const LoadSample& to,
-                                                                bool last, const KneeState* start)>& solve_step);
+                                                                bool last, const KneeStateSnapshot* start)>& solve_step);
 
 /// The solver the model's parameters ask for (dynamics.mode): QuasiStaticCycleSolver
 /// or DynamicCycleSolver. Throws InputError for a combination the dynamic mode does not

@@ -51,10 +51,10 @@ class DynamicCycleSolver : public CycleSolver {
   void set_diagnostic_sink(std::function<void(const std::string&)> sink) override;
 
   /// Integrates from sample `previous` (the state) to `load`, in place.
-  /// `state_copy`, if given, is a copy of `*state` to restore each shooting pass from
+  /// `state_copy`, if given, is a snapshot of `*state` to restore each shooting pass from
   /// (the caller's, saving another).
   SampleResult SolveSample(int index, const LoadSample& previous, const LoadSample& load, bool has_moments,
-                           KneeState* state, const KneeState* state_copy = nullptr) const;
+                           KneeState* state, const KneeStateSnapshot* state_copy = nullptr) const;
 
  private:
   SampleResult SolveSampleWithCutbacks(int index, const LoadSample& previous, const LoadSample& load,
