@@ -38,6 +38,7 @@ add_library(kneesim
   mechanics/contact_law.cc
   mechanics/friction_law.cc
   mechanics/pair_wrench.cc
+  mechanics/point_force_sum.cc
   mechanics/tension_spring.cc
   mechanics/cable_wrap.cc
   mechanics/mesh_contact.cc

@@ -20,6 +20,7 @@ add_executable(kneesim_tests
   implant/parametric_implant_test.cc
   numerics/implicit_integrator_test.cc
   mechanics/mesh_contact_test.cc
+  mechanics/point_force_sum_test.cc
   mechanics/rigid_body_test.cc
   mechanics/cable_wrap_test.cc
   model/knee_equilibrium_test.cc

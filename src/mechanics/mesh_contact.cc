@@ -131,6 +131,7 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   const double reach = gap_bound.scale() * ctx.normal_law.CalcPressureReach(state->max_multiplier) +
                        gap_bound.global_offset() + kBoundaryFade;
 
+  PointForceSum forces;  // the nodes' forces, in A's frame
   for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
     const Vector3 centre_A = X_AB * cluster_centre_B_[c];
     const double box_distance =
@@ -162,13 +163,15 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
     state->cluster_far[c] = 0;
     double spare = std::numeric_limits<double>::infinity();
     for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k)
-      spare = std::min(spare, EvaluateNode(cluster_nodes_[k], ctx, state, pair));
+      spare = std::min(spare, EvaluateNode(cluster_nodes_[k], ctx, state, &forces));
     state->cluster_spare_motion[c] = spare;
     state->cluster_culled_X_AB[c] = X_AB;
   }
+  forces.AddTo(ctx.R_WA, ctx.o_A, ctx.o_B, with_stiffness, pair);
 }
 
-double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const {
+double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state,
+                                     PointForceSum* forces) const {
   const Vector3 y = ctx.X_AB * p_BN_[i];
   state->y_A[i] = y;
   state->pressure[i] = 0.0;
@@ -303,24 +306,11 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
     }
   }
 
-  const Vector3 f_W = ctx.R_WA * f_A;
-  state->force_B_W[i] = f_W;
-  const Vector3 x = ctx.X_WA * y;
+  state->force_B_W[i] = ctx.R_WA * f_A;
   if (ctx.with_stiffness) {
-    // The node force is f_W = ctx.R_WA f_A(y), y = ctx.R_WA^T (x - ctx.o_A): its variation is
-    // dtheta_A x f_W + K_W (dx - dctx.o_A - dtheta_A x (x - ctx.o_A)), K_W = R K_A R^T.
-    const Matrix3 K_W = ctx.R_WA * K_A * ctx.R_WA.transpose();
-    Matrix3x12 D;
-    D.block<3, 3>(0, 0) = -Skew(f_W) + K_W * Skew(x - ctx.o_A);
-    D.block<3, 3>(0, 3) = -K_W;
-    D.block<3, 3>(0, 6) = -K_W * Skew(x - ctx.o_B);
-    D.block<3, 3>(0, 9) = K_W;
-    pair->AddPointForce(ctx.o_A, ctx.o_B, x, ReactionPoint::kMovesWithB, x, f_W, D);
+    forces->Add(y, f_A, K_A);
   } else {
-    pair->wrench.segment<3>(0) -= (x - ctx.o_A).cross(f_W);
-    pair->wrench.segment<3>(3) -= f_W;
-    pair->wrench.segment<3>(6) += (x - ctx.o_B).cross(f_W);
-    pair->wrench.segment<3>(9) += f_W;
+    forces->Add(y, f_A);
   }
   return -1.0;
 }

@@ -33,6 +33,7 @@
 #include "kneesim/mechanics/contact_law.h"
 #include "kneesim/mechanics/friction_law.h"
 #include "kneesim/mechanics/pair_wrench.h"
+#include "kneesim/mechanics/point_force_sum.h"
 
 namespace kneesim {
 
@@ -158,9 +159,9 @@ class MeshContactPair {
     bool friction = false, with_stiffness = false;
     NormalContactLaw normal_law;  // with this sample's penalty
   };
-  /// Returns how far the node may move from here and stay culled (m), or a negative
-  /// number if it was queried.
-  double EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PairWrench* pair) const;
+  /// Adds the node's force to `forces`. Returns how far the node may move from here
+  /// and stay culled (m), or a negative number if it was queried.
+  double EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PointForceSum* forces) const;
 
   std::shared_ptr<const MeshProximity> master_;
   std::vector<Vector3> p_BN_;      // node positions in B, m
