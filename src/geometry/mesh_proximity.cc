@@ -141,33 +141,42 @@ MeshProximity::SmoothSurfacePoint MeshProximity::CalcSmoothSurface(const Closest
   const Vector3* N[3] = {&vertex_pseudonormals_[tri[0]], &vertex_pseudonormals_[tri[1]],
                          &vertex_pseudonormals_[tri[2]]};
   const Vector3 e1 = *v[1] - *v[0], e2 = *v[2] - *v[0];
+  SmoothSurfacePoint r;
   // Barycentric (u, w) of Q = v0 + u e1 + w e2, from the Gram system.
   Eigen::Matrix<double, 3, 2> E;
   E << e1, e2;
   const Eigen::Matrix2d G = E.transpose() * E;
-  const Eigen::Matrix<double, 2, 3> duv_dQ = G.inverse() * E.transpose();
-  const Eigen::Vector2d uv = duv_dQ * (c.p_MQ - *v[0]);
-  const double b[3] = {1 - uv(0) - uv(1), uv(0), uv(1)};
+  r.duv_dQ = G.inverse() * E.transpose();
+  const Eigen::Vector2d uv = r.duv_dQ * (c.p_MQ - *v[0]);
+  r.b[0] = 1 - uv(0) - uv(1);
+  r.b[1] = uv(0);
+  r.b[2] = uv(1);
   const Vector3& Q = c.p_MQ;
 
   // Normal: unit interpolation of the vertex normals.
-  const Vector3 m = b[0] * *N[0] + b[1] * *N[1] + b[2] * *N[2];
-  const double m_norm = m.norm();
-  SmoothSurfacePoint r;
-  r.n = m / m_norm;
+  const Vector3 m = r.b[0] * *N[0] + r.b[1] * *N[1] + r.b[2] * *N[2];
+  r.m_norm = m.norm();
+  r.n = m / r.m_norm;
   // Surface point: S = Q + kPhongShape sum_i b_i (pi_i - Q), pi_i - Q = -h_i N_i.
-  double h[3];
   Vector3 S = Q;
   for (int i = 0; i < 3; ++i) {
-    h[i] = (Q - *v[i]).dot(*N[i]);
-    S -= kPhongShape * b[i] * h[i] * *N[i];
+    r.h[i] = (Q - *v[i]).dot(*N[i]);
+    S -= kPhongShape * r.b[i] * r.h[i] * *N[i];
   }
-  const Vector3 d = p - S;
   r.p_MS = S;
-  r.gap = r.n.dot(d);
+  r.gap = r.n.dot(p - S);
   r.dgap_dp = r.n;
-  if (!with_derivatives) return r;
+  if (with_derivatives) AddSmoothSurfaceDerivatives(c, p, &r);
+  return r;
+}
 
+void MeshProximity::AddSmoothSurfaceDerivatives(const ClosestPoint& c, const Vector3& p,
+                                                SmoothSurfacePoint* point) const {
+  SmoothSurfacePoint& r = *point;
+  const auto& tri = mesh_.triangles[c.triangle];
+  const Vector3* N[3] = {&vertex_pseudonormals_[tri[0]], &vertex_pseudonormals_[tri[1]],
+                         &vertex_pseudonormals_[tri[2]]};
+  const Vector3 d = p - r.p_MS;
   // How Q moves with the query point for the closest-point feature.
   Matrix3 dQ_dp = Matrix3::Zero();
   switch (c.feature) {
@@ -186,20 +195,19 @@ MeshProximity::SmoothSurfacePoint MeshProximity::CalcSmoothSurface(const Closest
   }
   // db_i/dQ (rows), with db_0 = -(du + dw).
   Eigen::Matrix<double, 3, 3> db_dQ;
-  db_dQ.row(1) = duv_dQ.row(0);
-  db_dQ.row(2) = duv_dQ.row(1);
-  db_dQ.row(0) = -(duv_dQ.row(0) + duv_dQ.row(1));
+  db_dQ.row(1) = r.duv_dQ.row(0);
+  db_dQ.row(2) = r.duv_dQ.row(1);
+  db_dQ.row(0) = -(r.duv_dQ.row(0) + r.duv_dQ.row(1));
   Matrix3 dm_dQ = Matrix3::Zero(), dS_dQ = Matrix3::Identity();
   for (int i = 0; i < 3; ++i) {
     dm_dQ += *N[i] * db_dQ.row(i);
     // d(b_i h_i N_i)/dQ = N_i (h_i db_i/dQ + b_i N_i^T)
-    dS_dQ -= kPhongShape * *N[i] * (h[i] * db_dQ.row(i) + b[i] * N[i]->transpose());
+    dS_dQ -= kPhongShape * *N[i] * (r.h[i] * db_dQ.row(i) + r.b[i] * N[i]->transpose());
   }
-  r.dn_dp = (Matrix3::Identity() - r.n * r.n.transpose()) / m_norm * dm_dQ * dQ_dp;
+  r.dn_dp = (Matrix3::Identity() - r.n * r.n.transpose()) / r.m_norm * dm_dQ * dQ_dp;
   r.dS_dp = dS_dQ * dQ_dp;
   // g = n . (P - S(Q(P))):  dg/dP = n^T (I - dS/dQ dQ/dP) + (P - S)^T dn/dP.
   r.dgap_dp = (r.n.transpose() * (Matrix3::Identity() - dS_dQ * dQ_dp) + d.transpose() * r.dn_dp).transpose();
-  return r;
 }
 
 double MeshProximity::CalcDistanceUpperBound(const Vector3& p_MP, std::int32_t* triangle) const {

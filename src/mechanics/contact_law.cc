@@ -60,11 +60,6 @@ PressureAndSlope NormalContactLaw::CalcPressure(double delta, double lambda) con
   return {};
 }
 
-double NormalContactLaw::CalcPressureReach(double lambda) const {
-  if (kind == ContactLawKind::kAugmentedLagrangian) return (lambda + 0.5 * onset_pressure) / penalty;
-  return 0.5 * onset_pressure / foundation_stiffness;
-}
-
 void NormalContactLaw::Validate(const std::string& source) const {
   auto fail = [&](const std::string& key, double value, const std::string& rule) {
     std::ostringstream s;

@@ -235,7 +235,7 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
     state->gap[i] = surface.gap;
     return -1.0;
   }
-  if (ctx.with_stiffness) surface = master_->CalcSmoothSurface(cp, y, true);
+  if (ctx.with_stiffness) master_->AddSmoothSurfaceDerivatives(cp, y, &surface);
   // Beyond an open patch's boundary the gap is measured to the surface continued by
   // its tangent plane at the boundary, and the node's force fades out with its
   // tangential distance s beyond it, w = 1 - 3 x^2 + 2 x^3, x = s / kBoundaryFade:

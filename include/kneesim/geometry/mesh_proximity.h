@@ -88,11 +88,21 @@ class MeshProximity {
     Vector3 dgap_dp = Vector3::UnitZ();  ///< dg/dP, dimensionless
     Vector3 p_MS = Vector3::Zero();      ///< S, m
     Matrix3 dS_dp = Matrix3::Zero();     ///< dS/dP, dimensionless
+    /// How the point was interpolated, for AddSmoothSurfaceDerivatives: dbary/dQ
+    /// (rows u, w), Q's barycentric coordinates b_i, each vertex's height h_i of Q
+    /// along its normal, and |sum b_i N_i|.
+    Eigen::Matrix<double, 2, 3> duv_dQ;
+    double b[3] = {0, 0, 0}, h[3] = {0, 0, 0};
+    double m_norm = 1.0;
   };
   /// Evaluates the smooth surface at the closest point `closest` of the query point
   /// `p_MP` (Q moves with P along the face, along the edge, or not at all at a vertex).
   SmoothSurfacePoint CalcSmoothSurface(const ClosestPoint& closest, const Vector3& p_MP,
                                        bool with_derivatives) const;
+  /// Adds the derivatives to `point`, which CalcSmoothSurface(closest, p_MP, false)
+  /// returned: as that with derivatives, without interpolating the point again.
+  void AddSmoothSurfaceDerivatives(const ClosestPoint& closest, const Vector3& p_MP,
+                                   SmoothSurfacePoint* point) const;
 
   /// True if `feature` of `triangle` lies on the boundary of an open patch (a
   /// boundary edge, or a vertex on one). A closest point there means the query

@@ -83,8 +83,12 @@ struct NormalContactLaw {
 
   /// The largest gap (m, -delta) at which CalcPressure can be positive for a node with
   /// multiplier `lambda`: the law's argument must exceed -x_s/2, so the gap must be
-  /// below (lambda + x_s/2) / k_pen, or x_s / (2 k) for the foundations.
-  double CalcPressureReach(double lambda) const;
+  /// below (lambda + x_s/2) / k_pen, or x_s / (2 k) for the foundations. Inline: the
+  /// contact culling asks it at every node visit.
+  double CalcPressureReach(double lambda) const {
+    if (kind == ContactLawKind::kAugmentedLagrangian) return (lambda + 0.5 * onset_pressure) / penalty;
+    return 0.5 * onset_pressure / foundation_stiffness;
+  }
 
   /// Throws InputError naming `source` if a parameter of the chosen law is invalid.
   void Validate(const std::string& source) const;
