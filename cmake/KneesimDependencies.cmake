@@ -1,7 +1,5 @@
 # Third-party dependencies, all from Debian 12 packages (tools/debian-packages.txt).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(fcl 0.7 REQUIRED)
-find_package(ccd REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS kinsol ida sunlinsoldense sunmatrixdense nvecserial)
 find_package(assimp 5 REQUIRED)
 find_package(CGAL 5 REQUIRED)

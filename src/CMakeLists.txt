@@ -76,7 +76,7 @@ target_include_directories(kneesim PUBLIC
 target_compile_features(kneesim PUBLIC cxx_std_17)
 target_link_libraries(kneesim
   PUBLIC Eigen3::Eigen
-  PRIVATE kneesim_warnings fcl ccd assimp::assimp CGAL::CGAL tomlplusplus::tomlplusplus
+  PRIVATE kneesim_warnings assimp::assimp CGAL::CGAL tomlplusplus::tomlplusplus
           nlohmann_json::nlohmann_json tinyxml2::tinyxml2 Threads::Threads
           SUNDIALS::kinsol_shared SUNDIALS::ida_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::nvecserial_shared)

@@ -6,9 +6,10 @@
 #include <map>
 #include <utility>
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/distance.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
 
 #include "kneesim/common/error.h"
 
@@ -23,8 +24,19 @@ constexpr double kNormalFromDirectionMinDistance = 1e-12;
 constexpr double kRingPruneSlack = 1e-12;
 }  // namespace
 
+// CGAL's AABB tree of the triangles, for the global queries. (FCL's OBBRSS tree did
+// this until this version: building it took half of a contact pair's set-up, and its
+// point queries, through a sphere of negligible radius, twice CGAL's time.)
 struct MeshProximity::Bvh {
-  std::unique_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
+  using Kernel = CGAL::Simple_cartesian<double>;
+  using Point = Kernel::Point_3;
+  using TriangleIterator = std::vector<Kernel::Triangle_3>::const_iterator;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, CGAL::AABB_triangle_primitive<Kernel, TriangleIterator>>>;
+  std::vector<Kernel::Triangle_3> triangles;  // the tree's primitives refer into this
+  Tree tree;
+
+  static Point ToPoint(const Vector3& p) { return Point(p.x(), p.y(), p.z()); }
+  std::int32_t IndexOf(TriangleIterator it) const { return std::int32_t(it - triangles.cbegin()); }
 };
 
 MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), distance_bound_(mesh_) {
@@ -107,16 +119,14 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), di
     triangle_radii_[t] = radius * (1 + 1e-12);  // rounded up: it must bound
   }
 
-  // FCL bounding-volume hierarchy for global queries.
   bvh_ = std::make_unique<Bvh>();
-  bvh_->model = std::make_unique<fcl::BVHModel<fcl::OBBRSSd>>();
-  std::vector<fcl::Vector3d> points(mesh_.vertices.begin(), mesh_.vertices.end());
-  std::vector<fcl::Triangle> tris;
-  tris.reserve(nt);
-  for (const auto& tri : mesh_.triangles) tris.emplace_back(tri[0], tri[1], tri[2]);
-  bvh_->model->beginModel();
-  bvh_->model->addSubModel(points, tris);
-  bvh_->model->endModel();
+  bvh_->triangles.reserve(nt);
+  for (std::int32_t t = 0; t < nt; ++t)
+    bvh_->triangles.emplace_back(Bvh::ToPoint(mesh_.vertex(t, 0)), Bvh::ToPoint(mesh_.vertex(t, 1)),
+                                 Bvh::ToPoint(mesh_.vertex(t, 2)));
+  bvh_->tree.insert(bvh_->triangles.cbegin(), bvh_->triangles.cend());
+  bvh_->tree.build();
+  bvh_->tree.accelerate_distance_queries();  // a search tree of the vertices gives each query its start
 }
 
 MeshProximity::~MeshProximity() = default;
@@ -345,24 +355,17 @@ ClosestPoint MeshProximity::FindClosestPointGlobal(const Vector3& p,
 ClosestPoint MeshProximity::FindClosestPointGlobal(const Vector3& p, const ClosestPoint* candidate,
                                                    ProximityCounters* counters) const {
   if (counters) ++counters->global_queries;
-  // A point is a sphere of negligible radius; against FCL's triangle soup the
-  // distance is the unsigned point-surface distance and b1 the closest triangle.
-  static const fcl::Sphered point_shape(1e-12);
-  fcl::DistanceRequestd request;
-  request.enable_nearest_points = false;
-  fcl::DistanceResultd result;
-  // A candidate's distance bounds the answer: the traversal prunes every bounding
-  // volume farther than that, and finding nothing nearer means the candidate is it.
-  if (candidate) result.min_distance = std::abs(candidate->signed_distance) * (1 + 1e-12) + 1e-15;
-  fcl::distance(bvh_->model.get(), fcl::Transform3d::Identity(), &point_shape,
-                fcl::Transform3d(Eigen::Translation3d(p)), request, result);
-  std::int32_t t = std::int32_t(result.b1);
-  if (t < 0 || t >= std::int32_t(mesh_.triangle_count())) {
-    if (candidate) return *candidate;
-    t = 0;
-  }
+  // A candidate bounds the answer: the traversal prunes every box farther than it,
+  // and finding nothing nearer returns it.
+  const Bvh::Point query = Bvh::ToPoint(p);
+  const Bvh::Tree::Point_and_primitive_id answer =
+      candidate ? bvh_->tree.closest_point_and_primitive(
+                      query, Bvh::Tree::Point_and_primitive_id(Bvh::ToPoint(candidate->p_MQ),
+                                                               bvh_->triangles.cbegin() + candidate->triangle))
+                : bvh_->tree.closest_point_and_primitive(query);
+  const std::int32_t t = bvh_->IndexOf(answer.second);
   ClosestPoint best = EvaluateTriangle(p, t);
-  // FCL picks one of possibly several equidistant triangles at an edge or vertex;
+  // The tree picks one of possibly several equidistant triangles at an edge or vertex;
   // prefer a neighbour whose face interior is as close (exact normal).
   if (best.feature != TriangleFeature::kFace) {
     const std::int32_t ring_best = FindBestInRing(p, best);

@@ -8,8 +8,8 @@
 //
 // Queries are local first: starting from a hint triangle (the answer of the last
 // query for the same node) the search walks to neighbouring triangles while that
-// brings the point closer; it falls back to a global query through FCL's bounding-
-// volume hierarchy when there is no hint, the walk does not settle, or it ends
+// brings the point closer; it falls back to a global query through CGAL's AABB tree
+// when there is no hint, the walk does not settle, or it ends
 // farther from the surface than a local answer is trusted (the global query then
 // starts from the walk's distance as its bound). Between consecutive configurations
 // of a quasi-static solve nodes move by a fraction of a triangle, so the walk usually
