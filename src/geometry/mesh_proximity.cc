@@ -77,11 +77,20 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), di
   }
   edge_is_boundary_.resize(nt);
   vertex_is_boundary_.assign(nv, false);
+  edge_neighbour_.assign(nt, {-1, -1, -1});
+  std::map<std::pair<std::int32_t, std::int32_t>, std::pair<std::int32_t, int>> edge_first_use;  // (t, k)
   for (std::int32_t t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) {
       const std::int32_t a = mesh_.triangles[t][k], b = mesh_.triangles[t][(k + 1) % 3];
-      edge_is_boundary_[t][k] = edge_uses[edge_key(a, b)] == 1;
+      const int uses = edge_uses[edge_key(a, b)];
+      edge_is_boundary_[t][k] = uses == 1;
       if (edge_is_boundary_[t][k]) vertex_is_boundary_[a] = vertex_is_boundary_[b] = true;
+      if (uses != 2) continue;  // a boundary, or a non-manifold edge: no one neighbour
+      auto [it, first] = edge_first_use.try_emplace(edge_key(a, b), t, k);
+      if (!first) {
+        edge_neighbour_[t][k] = it->second.first;
+        edge_neighbour_[it->second.first][it->second.second] = t;
+      }
     }
   }
   edge_pseudonormals_.resize(nt);
@@ -329,6 +338,21 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
   };
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     if (best.feature == TriangleFeature::kFace && IsFaceAnswerFinal(best)) return trusted(best);
+    // On an edge (the node slid off its triangle): the neighbour across it is first
+    // tried alone. A face answer there that passes the test above is accepted as that
+    // triangle's would be as a hint, without scanning the ring; it is no farther, as
+    // the edge is part of it.
+    const int edge = best.feature == TriangleFeature::kEdge0   ? 0
+                     : best.feature == TriangleFeature::kEdge1 ? 1
+                     : best.feature == TriangleFeature::kEdge2 ? 2
+                                                               : -1;
+    if (edge >= 0 && edge_neighbour_[best.triangle][edge] >= 0) {
+      const ClosestPoint across = EvaluateTriangle(p, edge_neighbour_[best.triangle][edge]);
+      if (across.feature == TriangleFeature::kFace && IsFaceAnswerFinal(across)) {
+        if (counters) ++counters->walk_steps;
+        return trusted(across);
+      }
+    }
     const double best_distance = std::abs(best.signed_distance);
     const std::int32_t ring_best = FindBestInRing(p, best);
     const ClosestPoint candidate_best = ring_best == best.triangle ? best : EvaluateTriangle(p, ring_best);

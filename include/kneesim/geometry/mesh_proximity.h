@@ -149,6 +149,7 @@ class MeshProximity {
   std::vector<Vector3> vertex_pseudonormals_;               // unit, angle-weighted
   std::vector<std::array<Vector3, 3>> edge_pseudonormals_;  // per triangle edge, unit
   std::vector<std::array<bool, 3>> edge_is_boundary_;        // per triangle edge
+  std::vector<std::array<std::int32_t, 3>> edge_neighbour_;  // the triangle across each edge, -1 none
   std::vector<bool> vertex_is_boundary_;
   std::vector<std::int32_t> vertex_triangle_offsets_;       // CSR: vertex -> triangles
   std::vector<std::int32_t> vertex_triangles_;
