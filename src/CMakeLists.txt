@@ -23,6 +23,7 @@ add_library(kneesim
   geometry/mesh_proximity.cc
   geometry/distance_bound_grid.cc
   geometry/smooth_gap_bound.cc
+  geometry/lowest_vertex_scan.cc
   geometry/mesh_validation.cc
   # loads: load series, readers, reconstructed cycles
   loads/load_series_reader.cc

@@ -16,6 +16,7 @@ add_executable(kneesim_tests
   geometry/triangle_mesh_test.cc
   geometry/mesh_proximity_test.cc
   geometry/smooth_gap_bound_test.cc
+  geometry/lowest_vertex_scan_test.cc
   implant/implant_description_io_test.cc
   implant/parametric_implant_test.cc
   numerics/implicit_integrator_test.cc

@@ -117,6 +117,7 @@ KneeModel::KneeModel(const ImplantDescription& implant, const KneeParameters& pa
     regions[i] = insert_I.vertices[i].x() < 0 ? kMedialRegion : kLateralRegion;
   tibiofemoral_ = std::make_unique<MeshContactPair>(femur_surface_F, insert_I, law,
                                                     parameters.contact.friction, regions);
+  femur_vertex_scan_ = std::make_unique<const LowestVertexScan>(femur_surface_F->mesh().vertices);
   // Patello-femoral: the button is the master and the femoral component carries the
   // nodes. Node forces act along the master's normals, and a dome's normals all pass
   // through its centre, so contact exerts no moment about it whatever the pressure

@@ -67,17 +67,8 @@ SampleKinematics CalcSampleKinematics(const KneeModel& model, const KneeState& s
   k.patella_tilt = angles.z();
   k.patella_shift = (k.p_FP - state.p_FP_reference).x();
   // Lowest point of each condyle in T (the insert frame): its AP position.
-  const TriangleMesh& femur_F = model.tibiofemoral_contact().master().mesh();
-  double lowest[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  double ap[2] = {0, 0};
-  for (const Vector3& v : femur_F.vertices) {
-    const Vector3 p_T = k.R_GF * v + model.p_GC() - q.p_GI;
-    const int side = p_T.x() < 0 ? 0 : 1;
-    if (p_T.z() < lowest[side]) {
-      lowest[side] = p_T.z();
-      ap[side] = p_T.y();
-    }
-  }
+  const auto lowest = model.femur_vertex_scan().Find(MakeRigidTransform(k.R_GF, model.p_GC() - q.p_GI));
+  const double ap[2] = {lowest[0].y, lowest[1].y};
   k.medial_lowest_point_ap = ap[0];
   k.lateral_lowest_point_ap = ap[1];
   return k;

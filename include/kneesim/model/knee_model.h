@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "kneesim/geometry/lowest_vertex_scan.h"
 #include "kneesim/implant/implant_description.h"
 #include "kneesim/mechanics/cable_wrap.h"
 #include "kneesim/mechanics/mesh_contact.h"
@@ -45,6 +46,9 @@ class KneeModel {
 
   const MeshContactPair& tibiofemoral_contact() const { return *tibiofemoral_; }
   const MeshContactPair& patellofemoral_contact() const { return *patellofemoral_; }
+  /// The femoral component's contact-surface vertices (F), for the condyles' lowest
+  /// points in the insert's frame.
+  const LowestVertexScan& femur_vertex_scan() const { return *femur_vertex_scan_; }
 
   /// Patellar tendon lines: A = insert (p_A in I), B = patella (p_B in P).
   const std::vector<TissueLine>& patellar_tendon_lines() const { return patellar_tendon_; }
@@ -73,6 +77,7 @@ class KneeModel {
   RigidTransform X_GP_reference_;
   std::unique_ptr<MeshContactPair> tibiofemoral_;
   std::unique_ptr<MeshContactPair> patellofemoral_;
+  std::unique_ptr<const LowestVertexScan> femur_vertex_scan_;
   std::vector<TissueLine> patellar_tendon_;
   std::vector<TensionSpring> pt_springs_;
   std::vector<TissueLine> quadriceps_;
