@@ -45,8 +45,10 @@ void PointForceSum::AddTo(const Matrix3& R_WA, const Vector3& o_A, const Vector3
   const Matrix3 S_r_S_f = r_f.transpose() - r_dot_f_ * I;  // sum S(r) S(f) = f r^T - (r . f) I
   const Matrix3 S_f_S_r = r_f - r_dot_f_ * I;              // sum S(f) S(r)
   const Matrix3 S_F = Skew(F), S_c = Skew(c);
-  // Each force's derivative by [dtheta_A; do_A; dtheta_B; do_B] (see AddPointForce's
-  // callers): D = [-S(f) + K S(r), -K, -K S(r - c), K]; summed:
+  // Each force f_W = R f(r), r = R^T (x - o_A), x the material point of B, varies as
+  // df_W = -S(f_W) dtheta_A + K_W (dx - do_A + S(r) dtheta_A), dx = do_B - S(x - o_B)
+  // dtheta_B: by [dtheta_A; do_A; dtheta_B; do_B], D = [-S(f) + K S(r), -K, -K S(r - c), K]
+  // in W (r from o_A). Summed:
   const Matrix3 D0 = -S_F + K_S, D1 = -K, D2 = -(K_S - K * S_c), D3 = K;
   const Matrix3* D[4] = {&D0, &D1, &D2, &D3};
   // m_B = sum S(r - c) f: rows sum S(r - c) D, and S(f) S(r - c) dtheta_B from the arm.

@@ -33,6 +33,15 @@ RigidTransform Pose(const Matrix3& R, const Vector3& p) {
   return X;
 }
 
+// A 3.6 mm square patch of nodes (facing down) inside one 4 mm cluster cell of B,
+// centred at kOneClusterCentre_B, for the whole-cluster culling tests over a plane.
+const Vector3 kOneClusterCentre_B(2e-3, 2e-3, 0.0);
+TriangleMesh MakeOneClusterOfNodes() {
+  TriangleMesh nodes = test::MakeSquarePatch(3.6e-3, 6, 0.0, /*up=*/false);
+  for (Vector3& v : nodes.vertices) v += kOneClusterCentre_B;
+  return nodes;
+}
+
 // Perturbs a pose by a spatial small displacement [dtheta; do].
 RigidTransform Perturb(const RigidTransform& X, const Eigen::Matrix<double, 6, 1>& d) {
   return Pose(ExpSO3(d.head<3>()) * X.linear(), X.translation() + d.tail<3>());
@@ -274,9 +283,8 @@ TEST_CASE("Culling hides no force when a whole cluster is skipped: a cluster cul
   // their spare motion. Tilting it about its own centre moves the centre not at all
   // but its rim by 0.8 mm: only the rotation's share of the bound sees that.
   const auto plane = std::make_shared<MeshProximity>(test::MakeSquarePatch(0.01, 10));
-  TriangleMesh nodes = test::MakeSquarePatch(3.6e-3, 6, 0.0, /*up=*/false);
-  const Vector3 c_B(2e-3, 2e-3, 0.0);  // inside one 4 mm cluster cell
-  for (Vector3& v : nodes.vertices) v += c_B;
+  const Vector3 c_B = kOneClusterCentre_B;
+  const TriangleMesh nodes = MakeOneClusterOfNodes();
   const MeshContactPair pair(plane, nodes, FoundationLaw(), FrictionLaw{});
   MeshContactState warm = pair.MakeState();
   REQUIRE(warm.cluster_far.size() == 1);
@@ -308,15 +316,12 @@ TEST_CASE("A restored contact history evaluates as a full copy of the state woul
   // culled with a spare motion measured against no reach, and then skipped. The
   // restored multipliers (10 MPa, penalty 10 GPa/m: a reach of 1 mm) press it at
   // 0.5 mm, 1 mm from there; a kept spare motion would hide that force.
-  const auto plane = std::make_shared<MeshProximity>(test::MakeSquarePatch(0.01, 10));
-  TriangleMesh nodes = test::MakeSquarePatch(3.6e-3, 6, 0.0, /*up=*/false);
-  const Vector3 c_B(2e-3, 2e-3, 0.0);  // inside one 4 mm cluster cell
-  for (Vector3& v : nodes.vertices) v += c_B;
   NormalContactLaw law;  // augmented Lagrangian
   law.penalty = 1e10;
   FrictionLaw friction;
   friction.coefficient = 0.3;
-  const MeshContactPair pair(plane, nodes, law, friction);
+  const MeshContactPair pair(std::make_shared<MeshProximity>(test::MakeSquarePatch(0.01, 10)),
+                             MakeOneClusterOfNodes(), law, friction);
   MeshContactState state = pair.MakeState();
   REQUIRE(state.cluster_far.size() == 1);
   const RigidTransform X_pressed = Pose(Matrix3::Identity(), Vector3(1.3e-4, 0.7e-4, -1e-4));
