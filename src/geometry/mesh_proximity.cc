@@ -22,6 +22,16 @@ constexpr int kMaxWalkSteps = 24;
 constexpr double kNormalFromDirectionMinDistance = 1e-12;
 // m: far above the rounding of millimetre-sized distances, far below any mesh feature.
 constexpr double kRingPruneSlack = 1e-12;
+
+// The edge k (from vertex k to k + 1) a feature lies on, or -1 for a face or a vertex.
+int EdgeIndexOf(TriangleFeature feature) {
+  switch (feature) {
+    case TriangleFeature::kEdge0: return 0;
+    case TriangleFeature::kEdge1: return 1;
+    case TriangleFeature::kEdge2: return 2;
+    default: return -1;
+  }
+}
 }  // namespace
 
 // CGAL's AABB tree of the triangles, for the global queries. (FCL's OBBRSS tree did
@@ -61,42 +71,39 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), di
   }
   smooth_gap_bound_ = std::make_unique<const SmoothGapBound>(mesh_, face_normals_, vertex_pseudonormals_, kPhongShape);
 
-  // Edge pseudonormals: the sum of the (one or two) adjacent face normals.
-  std::map<std::pair<std::int32_t, std::int32_t>, Vector3> edge_sum;
-  std::map<std::pair<std::int32_t, std::int32_t>, int> edge_uses;
-  auto edge_key = [](std::int32_t a, std::int32_t b) {
-    return a < b ? std::make_pair(a, b) : std::make_pair(b, a);
+  // Per edge: the sum of the (one or two) adjacent face normals (its pseudonormal),
+  // how many triangles use it, and the first two (triangle, edge index) that do.
+  struct EdgeUse {
+    Vector3 normal_sum = Vector3::Zero();
+    int uses = 0;
+    std::array<std::pair<std::int32_t, int>, 2> sides{};
+  };
+  std::map<std::pair<std::int32_t, std::int32_t>, EdgeUse> edges;
+  auto edge_of = [&](std::int32_t t, int k) -> EdgeUse& {
+    const std::int32_t a = mesh_.triangles[t][k], b = mesh_.triangles[t][(k + 1) % 3];
+    return edges[a < b ? std::make_pair(a, b) : std::make_pair(b, a)];
   };
   for (std::int32_t t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) {
-      auto [it, inserted] = edge_sum.try_emplace(
-          edge_key(mesh_.triangles[t][k], mesh_.triangles[t][(k + 1) % 3]), Vector3::Zero());
-      it->second += face_normals_[t];
-      ++edge_uses[edge_key(mesh_.triangles[t][k], mesh_.triangles[t][(k + 1) % 3])];
+      EdgeUse& edge = edge_of(t, k);
+      edge.normal_sum += face_normals_[t];
+      if (edge.uses < 2) edge.sides[edge.uses] = {t, k};
+      ++edge.uses;
     }
   }
   edge_is_boundary_.resize(nt);
   vertex_is_boundary_.assign(nv, false);
   edge_neighbour_.assign(nt, {-1, -1, -1});
-  std::map<std::pair<std::int32_t, std::int32_t>, std::pair<std::int32_t, int>> edge_first_use;  // (t, k)
-  for (std::int32_t t = 0; t < nt; ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const std::int32_t a = mesh_.triangles[t][k], b = mesh_.triangles[t][(k + 1) % 3];
-      const int uses = edge_uses[edge_key(a, b)];
-      edge_is_boundary_[t][k] = uses == 1;
-      if (edge_is_boundary_[t][k]) vertex_is_boundary_[a] = vertex_is_boundary_[b] = true;
-      if (uses != 2) continue;  // a boundary, or a non-manifold edge: no one neighbour
-      auto [it, first] = edge_first_use.try_emplace(edge_key(a, b), t, k);
-      if (!first) {
-        edge_neighbour_[t][k] = it->second.first;
-        edge_neighbour_[it->second.first][it->second.second] = t;
-      }
-    }
-  }
   edge_pseudonormals_.resize(nt);
   for (std::int32_t t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) {
-      Vector3 n = edge_sum[edge_key(mesh_.triangles[t][k], mesh_.triangles[t][(k + 1) % 3])];
+      const EdgeUse& edge = edge_of(t, k);
+      edge_is_boundary_[t][k] = edge.uses == 1;
+      if (edge_is_boundary_[t][k])
+        vertex_is_boundary_[mesh_.triangles[t][k]] = vertex_is_boundary_[mesh_.triangles[t][(k + 1) % 3]] = true;
+      // One neighbour only on a manifold edge (not a boundary, not three triangles).
+      if (edge.uses == 2) edge_neighbour_[t][k] = edge.sides[0].first == t ? edge.sides[1].first : edge.sides[0].first;
+      const Vector3& n = edge.normal_sum;
       edge_pseudonormals_[t][k] = n.norm() > 0 ? Vector3(n.normalized()) : face_normals_[t];
     }
   }
@@ -198,20 +205,12 @@ void MeshProximity::AddSmoothSurfaceDerivatives(const ClosestPoint& c, const Vec
   const Vector3 d = p - r.p_MS;
   // How Q moves with the query point for the closest-point feature.
   Matrix3 dQ_dp = Matrix3::Zero();
-  switch (c.feature) {
-    case TriangleFeature::kFace:
-      dQ_dp = Matrix3::Identity() - face_normals_[c.triangle] * face_normals_[c.triangle].transpose();
-      break;
-    case TriangleFeature::kEdge0:
-    case TriangleFeature::kEdge1:
-    case TriangleFeature::kEdge2: {
-      const int k = c.feature == TriangleFeature::kEdge0 ? 0 : c.feature == TriangleFeature::kEdge1 ? 1 : 2;
-      const Vector3 t = (mesh_.vertex(c.triangle, (k + 1) % 3) - mesh_.vertex(c.triangle, k)).normalized();
-      dQ_dp = t * t.transpose();
-      break;
-    }
-    default: break;  // a vertex: Q stays
-  }
+  if (c.feature == TriangleFeature::kFace) {
+    dQ_dp = Matrix3::Identity() - face_normals_[c.triangle] * face_normals_[c.triangle].transpose();
+  } else if (const int k = EdgeIndexOf(c.feature); k >= 0) {
+    const Vector3 t = (mesh_.vertex(c.triangle, (k + 1) % 3) - mesh_.vertex(c.triangle, k)).normalized();
+    dQ_dp = t * t.transpose();
+  }  // a vertex: Q stays
   // db_i/dQ (rows), with db_0 = -(du + dw).
   Eigen::Matrix<double, 3, 3> db_dQ;
   db_dQ.row(1) = r.duv_dQ.row(0);
@@ -342,10 +341,7 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
     // tried alone. A face answer there that passes the test above is accepted as that
     // triangle's would be as a hint, without scanning the ring; it is no farther, as
     // the edge is part of it.
-    const int edge = best.feature == TriangleFeature::kEdge0   ? 0
-                     : best.feature == TriangleFeature::kEdge1 ? 1
-                     : best.feature == TriangleFeature::kEdge2 ? 2
-                                                               : -1;
+    const int edge = EdgeIndexOf(best.feature);
     if (edge >= 0 && edge_neighbour_[best.triangle][edge] >= 0) {
       const ClosestPoint across = EvaluateTriangle(p, edge_neighbour_[best.triangle][edge]);
       if (across.feature == TriangleFeature::kFace && IsFaceAnswerFinal(across)) {

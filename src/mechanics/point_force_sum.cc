@@ -49,12 +49,11 @@ void PointForceSum::AddTo(const Matrix3& R_WA, const Vector3& o_A, const Vector3
   // df_W = -S(f_W) dtheta_A + K_W (dx - do_A + S(r) dtheta_A), dx = do_B - S(x - o_B)
   // dtheta_B: by [dtheta_A; do_A; dtheta_B; do_B], D = [-S(f) + K S(r), -K, -K S(r - c), K]
   // in W (r from o_A). Summed:
-  const Matrix3 D0 = -S_F + K_S, D1 = -K, D2 = -(K_S - K * S_c), D3 = K;
-  const Matrix3* D[4] = {&D0, &D1, &D2, &D3};
+  const Matrix3 D[4] = {-S_F + K_S, -K, -(K_S - K * S_c), K};
   // m_B = sum S(r - c) f: rows sum S(r - c) D, and S(f) S(r - c) dtheta_B from the arm.
   const Matrix3 S_K_c = S_K - S_c * K;  // sum S(r - c) K
   const Matrix3 arm_B = S_f_S_r - S_F * S_c;
-  const Matrix3 E[4] = {-S_r_S_f + S_K_S - S_c * D0, -S_K_c, -(S_K_S - S_K * S_c - S_c * K_S + S_c * K * S_c),
+  const Matrix3 E[4] = {-S_r_S_f + S_K_S - S_c * D[0], -S_K_c, -(S_K_S - S_K * S_c - S_c * K_S + S_c * K * S_c),
                         S_K_c};
   // m_A = -sum S(r) f: rows -sum S(r) D; its arm x - o_A moves with B (do_B, dtheta_B)
   // and with o_A.
@@ -62,9 +61,9 @@ void PointForceSum::AddTo(const Matrix3& R_WA, const Vector3& o_A, const Vector3
   Matrix12& k = pair->stiffness;
   for (int j = 0; j < 4; ++j) {
     k.block<3, 3>(0, 3 * j) += G[j];
-    k.block<3, 3>(3, 3 * j) -= *D[j];
+    k.block<3, 3>(3, 3 * j) -= D[j];
     k.block<3, 3>(6, 3 * j) += E[j];
-    k.block<3, 3>(9, 3 * j) += *D[j];
+    k.block<3, 3>(9, 3 * j) += D[j];
   }
   k.block<3, 3>(6, 6) += arm_B;
   k.block<3, 3>(0, 3) -= S_F;
