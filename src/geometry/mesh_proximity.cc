@@ -108,15 +108,31 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), di
     }
   }
 
-  // Vertex -> triangle adjacency (compressed rows).
-  vertex_triangle_offsets_.assign(nv + 1, 0);
+  // Each triangle's ring: the other triangles sharing a vertex with it, each once,
+  // in the order of its vertices' adjacency lists (compressed rows).
+  std::vector<std::int32_t> vertex_triangle_offsets(nv + 1, 0);
   for (const auto& tri : mesh_.triangles)
-    for (int k = 0; k < 3; ++k) ++vertex_triangle_offsets_[tri[k] + 1];
-  for (std::int32_t v = 0; v < nv; ++v) vertex_triangle_offsets_[v + 1] += vertex_triangle_offsets_[v];
-  vertex_triangles_.resize(vertex_triangle_offsets_[nv]);
-  std::vector<std::int32_t> fill(vertex_triangle_offsets_.begin(), vertex_triangle_offsets_.end() - 1);
+    for (int k = 0; k < 3; ++k) ++vertex_triangle_offsets[tri[k] + 1];
+  for (std::int32_t v = 0; v < nv; ++v) vertex_triangle_offsets[v + 1] += vertex_triangle_offsets[v];
+  std::vector<std::int32_t> vertex_triangles(vertex_triangle_offsets[nv]);
+  std::vector<std::int32_t> fill(vertex_triangle_offsets.begin(), vertex_triangle_offsets.end() - 1);
   for (std::int32_t t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k) vertex_triangles_[fill[mesh_.triangles[t][k]]++] = t;
+    for (int k = 0; k < 3; ++k) vertex_triangles[fill[mesh_.triangles[t][k]]++] = t;
+  ring_offsets_.reserve(nt + 1);
+  ring_offsets_.push_back(0);
+  for (std::int32_t t = 0; t < nt; ++t) {
+    const auto ring_begin = ring_triangles_.end() - ring_triangles_.begin();
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t v = mesh_.triangles[t][k];
+      for (std::int32_t i = vertex_triangle_offsets[v]; i < vertex_triangle_offsets[v + 1]; ++i) {
+        const std::int32_t other = vertex_triangles[i];
+        if (other != t && std::find(ring_triangles_.begin() + ring_begin, ring_triangles_.end(), other) ==
+                              ring_triangles_.end())
+          ring_triangles_.push_back(other);
+      }
+    }
+    ring_offsets_.push_back(std::int32_t(ring_triangles_.size()));
+  }
 
   // Local answers are trusted within two of the longest edges of the surface.
   double longest_edge = 0.0;
@@ -275,25 +291,20 @@ std::int32_t MeshProximity::FindBestInRing(const Vector3& p, const ClosestPoint&
   std::int32_t ring_best = around_answer.triangle;
   TriangleFeature ring_best_feature = around_answer.feature;
   double ring_best_distance = std::abs(around_answer.signed_distance);
-  const auto& tri = mesh_.triangles[around_answer.triangle];
-  for (int k = 0; k < 3; ++k) {
-    const std::int32_t v = tri[k];
-    for (std::int32_t i = vertex_triangle_offsets_[v]; i < vertex_triangle_offsets_[v + 1]; ++i) {
-      const std::int32_t t = vertex_triangles_[i];
-      if (t == around_answer.triangle) continue;
-      // The triangle is no closer than its sphere: beyond the best so far plus the
-      // tie tolerance it can neither win nor tie (the slack covers rounding).
-      const double reach = ring_best_distance + triangle_radii_[t] + kRingPruneSlack;
-      if ((p - triangle_centres_[t]).squaredNorm() > reach * reach) continue;
-      const auto [q, feature] = CalcClosestPointOnTriangle(p, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2));
-      const double distance = (p - q).norm();
-      if (distance < ring_best_distance - 1e-15 ||
-          (distance <= ring_best_distance + 1e-15 && feature == TriangleFeature::kFace &&
-           ring_best_feature != TriangleFeature::kFace)) {
-        ring_best = t;
-        ring_best_feature = feature;
-        ring_best_distance = distance;
-      }
+  for (std::int32_t i = ring_offsets_[around_answer.triangle]; i < ring_offsets_[around_answer.triangle + 1]; ++i) {
+    const std::int32_t t = ring_triangles_[i];
+    // The triangle is no closer than its sphere: beyond the best so far plus the
+    // tie tolerance it can neither win nor tie (the slack covers rounding).
+    const double reach = ring_best_distance + triangle_radii_[t] + kRingPruneSlack;
+    if ((p - triangle_centres_[t]).squaredNorm() > reach * reach) continue;
+    const auto [q, feature] = CalcClosestPointOnTriangle(p, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2));
+    const double distance = (p - q).norm();
+    if (distance < ring_best_distance - 1e-15 ||
+        (distance <= ring_best_distance + 1e-15 && feature == TriangleFeature::kFace &&
+         ring_best_feature != TriangleFeature::kFace)) {
+      ring_best = t;
+      ring_best_feature = feature;
+      ring_best_distance = distance;
     }
   }
   return ring_best;

@@ -226,10 +226,14 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
   const double offset = gap_bound.CalcOffset(cp.triangle, 4 * std::abs(cp.signed_distance));
   state->clearance[i] = cp.signed_distance - offset;
   state->gap[i] = cp.signed_distance;
-  // Gap, normal and their derivatives on the smooth surface through the facets;
-  // the derivatives only for a node that carries pressure (most queried nodes are
-  // near the surface but out of contact).
+  // Out of reach by that clearance, the node carries no force, as it would if culled
+  // here: its smooth gap exceeds the pressure's reach (SmoothGapBound), and it keeps
+  // its facet distance as gap. Most queried nodes are near the surface but out of
+  // contact. (Beyond an open boundary the fade below sets the clearance.)
   const bool boundary = master_->IsBoundaryFeature(cp.triangle, cp.feature);
+  if (!boundary && state->clearance[i] > reach) return -1.0;
+  // Gap, normal and their derivatives on the smooth surface through the facets;
+  // the derivatives only for a node that carries pressure.
   MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, false);
   if (!boundary && ctx.normal_law.CalcPressure(-surface.gap, state->multiplier[i]).pressure <= 0) {
     state->gap[i] = surface.gap;

@@ -151,8 +151,10 @@ class MeshProximity {
   std::vector<std::array<bool, 3>> edge_is_boundary_;        // per triangle edge
   std::vector<std::array<std::int32_t, 3>> edge_neighbour_;  // the triangle across each edge, -1 none
   std::vector<bool> vertex_is_boundary_;
-  std::vector<std::int32_t> vertex_triangle_offsets_;       // CSR: vertex -> triangles
-  std::vector<std::int32_t> vertex_triangles_;
+  // CSR: triangle -> the other triangles sharing a vertex with it, each once (a
+  // triangle's ring, which a vertex's adjacency lists would give with repeats).
+  std::vector<std::int32_t> ring_offsets_;
+  std::vector<std::int32_t> ring_triangles_;
   // Per triangle: a bounding sphere (centroid, radius, m), which lets the ring scan
   // skip the triangles that cannot be as close as its best so far.
   std::vector<Vector3> triangle_centres_;

@@ -76,7 +76,7 @@ struct MeshContactState {
   bool has_committed = false;                ///< false: no slip history yet (no friction)
   // Results of the last evaluation, per node:
   std::vector<Vector3> y_A;        ///< node position in A, m (stale in skipped clusters: last_X_AB * p_B)
-  std::vector<double> gap;         ///< signed gap g_i, m (if not queried: its facet distance or clearance, positive)
+  std::vector<double> gap;         ///< signed gap g_i, m (out of reach: its facet distance or clearance, positive)
   std::vector<double> pressure;    ///< p_i, Pa
   std::vector<Vector3> slip_t_A;   ///< tangential friction slip u_t, m, A (0 if no friction)
   std::vector<Vector3> force_B_W;  ///< f_i on B, N, W
