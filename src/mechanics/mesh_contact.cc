@@ -65,24 +65,34 @@ MeshContactPair::MeshContactPair(std::shared_ptr<const MeshProximity> master_A,
 }
 
 MeshContactHistory CopyContactHistory(const MeshContactState& state) {
-  static_assert(sizeof(MeshContactState) == 656, "MeshContactState changed: is its new field history?");
+  static_assert(sizeof(MeshContactState) == 704, "MeshContactState changed: is its new field history?");
   MeshContactHistory h;
-  h.multiplier = state.multiplier;
+  if (state.max_multiplier > 0) h.multiplier = state.multiplier;  // multipliers are pressures, >= 0
   h.penalty_scale = state.penalty_scale;
   h.max_multiplier = state.max_multiplier;
-  h.slip_anchor_A = state.slip_anchor_A;
-  h.anchor_kept = state.anchor_kept;
+  h.kept_anchor_nodes = state.kept_anchor_nodes;
+  h.kept_anchors_A.reserve(state.kept_anchor_nodes.size());
+  for (std::int32_t i : state.kept_anchor_nodes) h.kept_anchors_A.push_back(state.slip_anchor_A[i]);
   h.committed_X_AB = state.committed_X_AB;
   h.has_committed = state.has_committed;
   return h;
 }
 
 void RestoreContactHistory(const MeshContactHistory& history, MeshContactState* state) {
-  state->multiplier = history.multiplier;
+  if (history.multiplier.empty()) {
+    std::fill(state->multiplier.begin(), state->multiplier.end(), 0.0);
+  } else {
+    state->multiplier = history.multiplier;
+  }
   state->penalty_scale = history.penalty_scale;
   state->max_multiplier = history.max_multiplier;
-  state->slip_anchor_A = history.slip_anchor_A;
-  state->anchor_kept = history.anchor_kept;
+  for (std::int32_t i : state->kept_anchor_nodes) state->anchor_kept[i] = 0;
+  state->kept_anchor_nodes = history.kept_anchor_nodes;
+  for (std::size_t k = 0; k < history.kept_anchor_nodes.size(); ++k) {
+    const std::int32_t i = history.kept_anchor_nodes[k];
+    state->anchor_kept[i] = 1;
+    state->slip_anchor_A[i] = history.kept_anchors_A[k];
+  }
   state->committed_X_AB = history.committed_X_AB;
   state->has_committed = history.has_committed;
   // A cluster marked far keeps its zero results, as no evaluation has visited it since.
@@ -132,6 +142,7 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
                        gap_bound.global_offset() + kBoundaryFade;
 
   PointForceSum forces;  // the nodes' forces, in A's frame
+  state->pressed_nodes.clear();  // EvaluateNode adds the pressed ones, in cluster order
   for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
     const Vector3 centre_A = X_AB * cluster_centre_B_[c];
     const double box_distance =
@@ -167,6 +178,7 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
     state->cluster_spare_motion[c] = spare;
     state->cluster_culled_X_AB[c] = X_AB;
   }
+  std::sort(state->pressed_nodes.begin(), state->pressed_nodes.end());
   forces.AddTo(ctx.R_WA, ctx.o_A, ctx.o_B, with_stiffness, pair);
 }
 
@@ -284,6 +296,7 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
   const double normal_force = weight * law.pressure * a;
   Vector3 f_A = normal_force * n;
   state->pressure[i] = weight * law.pressure;
+  if (state->pressure[i] > 0) state->pressed_nodes.push_back(i);
 
   Matrix3 K_A = Matrix3::Zero();
   // dN/dy for N = w p a: a (w dp/ddelta ddelta/dy + p dw/dy), ddelta/dy = -dg/dy.
@@ -322,8 +335,7 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
 std::vector<ContactRegionSummary> MeshContactPair::Summarise(const RigidTransform& X_WA,
                                                              const MeshContactState& state) const {
   std::vector<ContactRegionSummary> regions(region_count_);
-  for (std::size_t i = 0; i < p_BN_.size(); ++i) {
-    if (state.pressure[i] <= 0) continue;
+  for (std::int32_t i : state.pressed_nodes) {
     ContactRegionSummary& r = regions[node_region_[i]];
     const double w = state.pressure[i] * node_area_[i];
     r.f_B_W += state.force_B_W[i];
@@ -342,9 +354,7 @@ std::vector<ContactRegionSummary> MeshContactPair::Summarise(const RigidTransfor
 
 double MeshContactPair::CalcMaxPenetration(const MeshContactState& state) const {
   double max_delta = 0.0;
-  for (std::size_t i = 0; i < p_BN_.size(); ++i) {
-    if (state.pressure[i] > 0) max_delta = std::max(max_delta, -state.gap[i]);
-  }
+  for (std::int32_t i : state.pressed_nodes) max_delta = std::max(max_delta, -state.gap[i]);
   return max_delta;
 }
 
@@ -362,10 +372,14 @@ void MeshContactPair::CommitConfiguration(MeshContactState* state) const {
   // A node in contact keeps its retained slip; every other node's anchor is its
   // place at this configuration, which the committed pose gives.
   state->committed_X_AB = state->last_X_AB;
-  for (std::size_t i = 0; i < p_BN_.size(); ++i) {
-    const bool stuck = state->has_committed && state->pressure[i] > 0;
-    state->anchor_kept[i] = stuck;
-    if (stuck) state->slip_anchor_A[i] = state->y_A[i] - friction_law_.RetainSlip(state->slip_t_A[i]);
+  for (std::int32_t i : state->kept_anchor_nodes) state->anchor_kept[i] = 0;
+  state->kept_anchor_nodes.clear();
+  if (state->has_committed) {
+    for (std::int32_t i : state->pressed_nodes) {
+      state->anchor_kept[i] = 1;
+      state->slip_anchor_A[i] = state->y_A[i] - friction_law_.RetainSlip(state->slip_t_A[i]);
+    }
+    state->kept_anchor_nodes = state->pressed_nodes;
   }
   state->has_committed = true;
   state->penalty_scale = 1.0;

@@ -9,7 +9,7 @@ KneeStateSnapshot::KneeStateSnapshot(const KneeState& state)
       patellofemoral_(CopyContactHistory(state.patellofemoral)) {
   // Field by field, so that the contact states' per-node data is not copied; a field
   // added to KneeState must be added here (the size check below is a reminder).
-  static_assert(sizeof(KneeState) == 1984, "KneeState changed: copy its new field here");
+  static_assert(sizeof(KneeState) == 2080, "KneeState changed: copy its new field here");
   shell_.q = state.q;
   shell_.velocity = state.velocity;
   shell_.q_before = state.q_before;

@@ -21,9 +21,9 @@ namespace detail {
 // change the outputs).
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(KneeConfiguration) == 192, "KneeConfiguration changed: update Visit()");
-static_assert(sizeof(MeshContactState) == 656, "MeshContactState changed: update Visit()");
+static_assert(sizeof(MeshContactState) == 704, "MeshContactState changed: update Visit()");
 static_assert(sizeof(KneeVelocity) == 88, "KneeVelocity changed: update Visit()");
-static_assert(sizeof(KneeState) == 1984, "KneeState changed: update Visit()");
+static_assert(sizeof(KneeState) == 2080, "KneeState changed: update Visit()");
 static_assert(sizeof(ContactRegionSummary) == 88, "ContactRegionSummary changed: update Visit()");
 static_assert(sizeof(KneeForces) == 304, "KneeForces changed: update Visit()");
 static_assert(sizeof(LoadSplit) == 120, "LoadSplit changed: update Visit()");
@@ -131,10 +131,11 @@ void Visit(A& a, MeshContactState& s) {
   Visit(a, s.hint_triangle), Visit(a, s.clearance), Visit(a, s.last_query_y_A);
   Visit(a, s.multiplier), Visit(a, s.penalty_scale), Visit(a, s.max_multiplier), Visit(a, s.cluster_far);
   Visit(a, s.cluster_culled_X_AB), Visit(a, s.cluster_spare_motion);
-  Visit(a, s.last_X_AB), Visit(a, s.slip_anchor_A), Visit(a, s.anchor_kept), Visit(a, s.committed_X_AB);
+  Visit(a, s.last_X_AB), Visit(a, s.slip_anchor_A), Visit(a, s.anchor_kept), Visit(a, s.kept_anchor_nodes);
+  Visit(a, s.committed_X_AB);
   Visit(a, s.has_committed);
   Visit(a, s.y_A), Visit(a, s.gap), Visit(a, s.pressure), Visit(a, s.slip_t_A), Visit(a, s.force_B_W);
-  Visit(a, s.counters);
+  Visit(a, s.pressed_nodes), Visit(a, s.counters);
 }
 template <class A>
 void Visit(A& a, KneeVelocity& v) {
@@ -194,7 +195,7 @@ void Visit(A& a, RunCheckpoint& c) {
 constexpr char kMagic[8] = {'K', 'N', 'S', 'M', 'C', 'K', 'P', 'T'};
 // 2: the quadriceps wrap force; 3: the start predictor; 4: velocities; 5: word checksum;
 // 6: the contact clusters' culled poses; 7: friction anchors kept only in contact
-constexpr std::uint32_t kFormatVersion = 7;
+constexpr std::uint32_t kFormatVersion = 8;
 constexpr std::uint8_t kTypeSizes[4] = {sizeof(double), sizeof(int), sizeof(std::size_t), sizeof(void*)};
 
 }  // namespace detail

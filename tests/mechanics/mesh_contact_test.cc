@@ -329,23 +329,36 @@ TEST_CASE("A restored contact history evaluates as a full copy of the state woul
   const RigidTransform X_near = Pose(Matrix3::Identity(), Vector3(1.1e-4, 0.9e-4, 5e-4));
   PairWrench scratch;
   pair.Evaluate(RigidTransform::Identity(), X_pressed, &state, &scratch, false);
-  pair.CommitConfiguration(&state);  // friction anchors at the pressed pose
+  pair.CommitConfiguration(&state);  // the slip's reference: the pressed pose
+  // Slid 0.02 mm and committed again: the pressed nodes keep anchors (a friction history).
+  pair.Evaluate(RigidTransform::Identity(), Pose(Matrix3::Identity(), Vector3(1.5e-4, 0.7e-4, -1e-4)), &state,
+                &scratch, false);
+  pair.CommitConfiguration(&state);
+  REQUIRE(!state.kept_anchor_nodes.empty());
   std::fill(state.multiplier.begin(), state.multiplier.end(), 1e7);
   state.max_multiplier = 1e7;
 
   const MeshContactState full_copy = state;
   const MeshContactHistory history = CopyContactHistory(state);
-  // The attempt: lifted, multipliers updated to its zero pressures, then culled and skipped.
+  // The attempt: slid on and committed (new anchors), lifted, multipliers updated to
+  // its zero pressures, its unpressed configuration committed (which drops every
+  // anchor), then culled and skipped.
+  pair.Evaluate(RigidTransform::Identity(), Pose(Matrix3::Identity(), Vector3(2.0e-4, 0.7e-4, -1e-4)), &state,
+                &scratch, false);
+  pair.CommitConfiguration(&state);
   pair.Evaluate(RigidTransform::Identity(), X_lifted, &state, &scratch, false);
   pair.UpdateMultipliers(&state);
+  pair.CommitConfiguration(&state);
   REQUIRE(state.max_multiplier == 0.0);
+  REQUIRE(state.kept_anchor_nodes.empty());
   for (int k = 0; k < 2; ++k) pair.Evaluate(RigidTransform::Identity(), X_lifted, &state, &scratch, false);
   REQUIRE(state.cluster_far[0] == 1);
 
   RestoreContactHistory(history, &state);
   CHECK(state.multiplier == full_copy.multiplier);
-  CHECK(state.slip_anchor_A == full_copy.slip_anchor_A);
   CHECK(state.anchor_kept == full_copy.anchor_kept);
+  CHECK(state.kept_anchor_nodes == full_copy.kept_anchor_nodes);
+  for (std::int32_t i : state.kept_anchor_nodes) CHECK(state.slip_anchor_A[i] == full_copy.slip_anchor_A[i]);
   CHECK(state.committed_X_AB.matrix() == full_copy.committed_X_AB.matrix());
   MeshContactState expected_state = full_copy;
   for (const RigidTransform& X : {X_near, X_pressed}) {
@@ -356,6 +369,11 @@ TEST_CASE("A restored contact history evaluates as a full copy of the state woul
     CHECK((restored.wrench - expected.wrench).norm() <= 1e-12 * expected.wrench.norm());
     CHECK((restored.stiffness - expected.stiffness).norm() <= 1e-12 * expected.stiffness.norm());
     CHECK(state.pressure == expected_state.pressure);
+    CHECK(state.pressed_nodes == expected_state.pressed_nodes);
+    std::vector<std::int32_t> pressed;
+    for (std::size_t i = 0; i < state.pressure.size(); ++i)
+      if (state.pressure[i] > 0) pressed.push_back(std::int32_t(i));
+    CHECK(state.pressed_nodes == pressed);
   }
 }
 

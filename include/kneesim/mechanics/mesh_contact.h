@@ -69,9 +69,11 @@ struct MeshContactState {
   RigidTransform last_X_AB = RigidTransform::Identity();  ///< pose of B in A at the last evaluation
   /// Friction slip is measured from each node's anchor: slip_anchor_A (A, m) for a
   /// node that kept slip at the last commit (anchor_kept), otherwise its place then,
-  /// committed_X_AB * p_B (so a commit writes only the nodes in contact).
+  /// committed_X_AB * p_B (so a commit writes only the nodes in contact; elsewhere
+  /// slip_anchor_A is stale, and a restore does not bring it back).
   std::vector<Vector3> slip_anchor_A;
   std::vector<char> anchor_kept;
+  std::vector<std::int32_t> kept_anchor_nodes;  ///< the nodes with anchor_kept, ascending
   RigidTransform committed_X_AB = RigidTransform::Identity();
   bool has_committed = false;                ///< false: no slip history yet (no friction)
   // Results of the last evaluation, per node:
@@ -80,18 +82,24 @@ struct MeshContactState {
   std::vector<double> pressure;    ///< p_i, Pa
   std::vector<Vector3> slip_t_A;   ///< tangential friction slip u_t, m, A (0 if no friction)
   std::vector<Vector3> force_B_W;  ///< f_i on B, N, W
+  /// The nodes with pressure > 0, ascending: what the sums over the contact visit
+  /// (Summarise, the commit), a few hundred of some ten thousand nodes.
+  std::vector<std::int32_t> pressed_nodes;
   ProximityCounters counters;
 };
 
 /// The part of a MeshContactState that is the contact's history: what a failed solve
 /// must get back (multipliers, friction anchors), about a fifth of the state. The rest
 /// is caches and the last evaluation's results.
+/// Sparse where the state is: no multipliers while all are zero (the usual case,
+/// in which the penetration tolerance holds without an update), and only the kept
+/// anchors (an anchor is only read where kept).
 struct MeshContactHistory {
-  std::vector<double> multiplier;
+  std::vector<double> multiplier;  ///< empty: every multiplier is zero
   double penalty_scale = 1.0;
   double max_multiplier = 0.0;
-  std::vector<Vector3> slip_anchor_A;
-  std::vector<char> anchor_kept;
+  std::vector<std::int32_t> kept_anchor_nodes;
+  std::vector<Vector3> kept_anchors_A;  ///< slip_anchor_A of kept_anchor_nodes
   RigidTransform committed_X_AB = RigidTransform::Identity();
   bool has_committed = false;
 };
