@@ -142,21 +142,19 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
                        gap_bound.global_offset() + kBoundaryFade;
 
   PointForceSum forces;  // the nodes' forces, in A's frame
+  // Only the nodes pressed at the last evaluation hold nonzero results.
+  for (std::int32_t i : state->pressed_nodes) {
+    state->pressure[i] = 0.0;
+    state->force_B_W[i].setZero();
+    state->slip_t_A[i].setZero();
+  }
   state->pressed_nodes.clear();  // EvaluateNode adds the pressed ones, in cluster order
   for (std::size_t c = 0; c < cluster_radius_.size(); ++c) {
     const Vector3 centre_A = X_AB * cluster_centre_B_[c];
     const double box_distance =
         ((centre_A - master_box_centre_A_).cwiseAbs() - master_box_half_A_).cwiseMax(0.0).norm();
     if (box_distance - cluster_radius_[c] > reach) {
-      if (!state->cluster_far[c]) {  // clear what the last evaluation left
-        for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k) {
-          const int i = cluster_nodes_[k];
-          state->pressure[i] = 0.0;
-          state->force_B_W[i].setZero();
-          state->slip_t_A[i].setZero();
-        }
-        state->cluster_far[c] = 1;
-      }
+      state->cluster_far[c] = 1;
       continue;
     }
     if (state->cluster_spare_motion[c] > 0) {
@@ -167,7 +165,7 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
       const double moved = (centre_A - X_then * cluster_centre_B_[c]).norm() +
                            (X_AB.linear() - X_then.linear()).norm() * cluster_radius_[c];
       if (moved < state->cluster_spare_motion[c]) {
-        state->cluster_far[c] = 1;  // nodes not placed (their forces are zero already)
+        state->cluster_far[c] = 1;
         continue;
       }
     }
@@ -184,11 +182,7 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
 
 double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state,
                                      PointForceSum* forces) const {
-  const Vector3 y = ctx.X_AB * p_BN_[i];
-  state->y_A[i] = y;
-  state->pressure[i] = 0.0;
-  state->force_B_W[i].setZero();
-  state->slip_t_A[i].setZero();
+  const Vector3 y = ctx.X_AB * p_BN_[i];  // (its results are zero: see Evaluate)
 
   // Culling. A node's clearance is its facet distance at the last query less the
   // smooth surface's offset from the facets there (SmoothGapBound): it carries no
@@ -289,14 +283,15 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
   state->gap[i] = surface.gap;
   const double delta = -surface.gap;
   const PressureAndSlope law = ctx.normal_law.CalcPressure(delta, state->multiplier[i]);
-  if (law.pressure <= 0) return -1.0;
+  if (!(weight * law.pressure > 0)) return -1.0;
   const double a = node_area_[i];
   const Vector3& n = surface.n;
   const Matrix3& N_y = surface.dn_dp;
   const double normal_force = weight * law.pressure * a;
   Vector3 f_A = normal_force * n;
   state->pressure[i] = weight * law.pressure;
-  if (state->pressure[i] > 0) state->pressed_nodes.push_back(i);
+  state->y_A[i] = y;
+  state->pressed_nodes.push_back(i);
 
   Matrix3 K_A = Matrix3::Zero();
   // dN/dy for N = w p a: a (w dp/ddelta ddelta/dy + p dw/dy), ddelta/dy = -dg/dy.

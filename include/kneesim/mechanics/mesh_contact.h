@@ -76,8 +76,8 @@ struct MeshContactState {
   std::vector<std::int32_t> kept_anchor_nodes;  ///< the nodes with anchor_kept, ascending
   RigidTransform committed_X_AB = RigidTransform::Identity();
   bool has_committed = false;                ///< false: no slip history yet (no friction)
-  // Results of the last evaluation, per node:
-  std::vector<Vector3> y_A;        ///< node position in A, m (stale in skipped clusters: last_X_AB * p_B)
+  // Results of the last evaluation, per node (pressure, slip and force are zero off the pressed nodes):
+  std::vector<Vector3> y_A;        ///< node position in A, m (set for the pressed nodes only)
   std::vector<double> gap;         ///< signed gap g_i, m (out of reach: its facet distance or clearance, positive)
   std::vector<double> pressure;    ///< p_i, Pa
   std::vector<Vector3> slip_t_A;   ///< tangential friction slip u_t, m, A (0 if no friction)
