@@ -141,14 +141,17 @@ MeshProximity::MeshProximity(TriangleMesh mesh_M) : mesh_(std::move(mesh_M)), di
       longest_edge = std::max(longest_edge, (mesh_.vertex(t, (k + 1) % 3) - mesh_.vertex(t, k)).norm());
   local_trust_distance_ = 2.0 * longest_edge;
 
-  triangle_centres_.resize(nt);
-  triangle_radii_.resize(nt);
+  triangle_geometry_.resize(nt);
   for (std::int32_t t = 0; t < nt; ++t) {
-    const Vector3 centre = (mesh_.vertex(t, 0) + mesh_.vertex(t, 1) + mesh_.vertex(t, 2)) / 3.0;
+    TriangleGeometry& g = triangle_geometry_[t];
+    g.a = mesh_.vertex(t, 0);
+    g.b = mesh_.vertex(t, 1);
+    g.c = mesh_.vertex(t, 2);
+    g.face_normal = face_normals_[t];
+    g.centre = (g.a + g.b + g.c) / 3.0;
     double radius = 0.0;
-    for (int k = 0; k < 3; ++k) radius = std::max(radius, (mesh_.vertex(t, k) - centre).norm());
-    triangle_centres_[t] = centre;
-    triangle_radii_[t] = radius * (1 + 1e-12);  // rounded up: it must bound
+    for (int k = 0; k < 3; ++k) radius = std::max(radius, (mesh_.vertex(t, k) - g.centre).norm());
+    g.radius = radius * (1 + 1e-12);  // rounded up: it must bound
   }
 
   bvh_ = std::make_unique<Bvh>();
@@ -248,8 +251,8 @@ double MeshProximity::CalcDistanceUpperBound(const Vector3& p_MP, std::int32_t* 
   const std::int32_t t = distance_bound_.FindNearTriangle(p_MP);
   *triangle = t;
   if (t < 0) return std::numeric_limits<double>::infinity();
-  return (CalcClosestPointOnTriangle(p_MP, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2)).first - p_MP)
-      .norm();
+  const TriangleGeometry& g = triangle_geometry_[t];
+  return (CalcClosestPointOnTriangle(p_MP, g.a, g.b, g.c).first - p_MP).norm();
 }
 
 bool MeshProximity::IsBoundaryFeature(std::int32_t t, TriangleFeature feature) const {
@@ -266,19 +269,19 @@ bool MeshProximity::IsBoundaryFeature(std::int32_t t, TriangleFeature feature) c
 }
 
 ClosestPoint MeshProximity::EvaluateTriangle(const Vector3& p, std::int32_t t) const {
-  const auto [q, feature] =
-      CalcClosestPointOnTriangle(p, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2));
+  const TriangleGeometry& g = triangle_geometry_[t];
+  const auto [q, feature] = CalcClosestPointOnTriangle(p, g.a, g.b, g.c);
   ClosestPoint result;
   result.triangle = t;
   result.feature = feature;
   result.p_MQ = q;
   const Vector3 d = p - q;
   const double distance = d.norm();
-  const Vector3 pseudonormal = CalcFeaturePseudonormal(t, feature);
+  const Vector3 pseudonormal = feature == TriangleFeature::kFace ? g.face_normal : CalcFeaturePseudonormal(t, feature);
   const double sign = d.dot(pseudonormal) >= 0 ? 1.0 : -1.0;
   result.signed_distance = sign * distance;
   if (feature == TriangleFeature::kFace || distance < kNormalFromDirectionMinDistance) {
-    result.n_M = feature == TriangleFeature::kFace ? face_normals_[t] : pseudonormal;
+    result.n_M = pseudonormal;
   } else {
     result.n_M = sign * d / distance;
   }
@@ -295,9 +298,10 @@ std::int32_t MeshProximity::FindBestInRing(const Vector3& p, const ClosestPoint&
     const std::int32_t t = ring_triangles_[i];
     // The triangle is no closer than its sphere: beyond the best so far plus the
     // tie tolerance it can neither win nor tie (the slack covers rounding).
-    const double reach = ring_best_distance + triangle_radii_[t] + kRingPruneSlack;
-    if ((p - triangle_centres_[t]).squaredNorm() > reach * reach) continue;
-    const auto [q, feature] = CalcClosestPointOnTriangle(p, mesh_.vertex(t, 0), mesh_.vertex(t, 1), mesh_.vertex(t, 2));
+    const TriangleGeometry& g = triangle_geometry_[t];
+    const double reach = ring_best_distance + g.radius + kRingPruneSlack;
+    if ((p - g.centre).squaredNorm() > reach * reach) continue;
+    const auto [q, feature] = CalcClosestPointOnTriangle(p, g.a, g.b, g.c);
     const double distance = (p - q).norm();
     if (distance < ring_best_distance - 1e-15 ||
         (distance <= ring_best_distance + 1e-15 && feature == TriangleFeature::kFace &&
@@ -317,9 +321,11 @@ bool MeshProximity::IsFaceAnswerFinal(const ClosestPoint& c) const {
   // triangle's edges (for dihedral angles below 45 degrees): then walk the ring.
   if (c.signed_distance >= 0) return true;
   const double depth = -c.signed_distance;
+  const TriangleGeometry& g = triangle_geometry_[c.triangle];
+  const Vector3* vertices[3] = {&g.a, &g.b, &g.c};
   for (int k = 0; k < 3; ++k) {
-    const Vector3& a = mesh_.vertex(c.triangle, k);
-    const Vector3& b = mesh_.vertex(c.triangle, (k + 1) % 3);
+    const Vector3& a = *vertices[k];
+    const Vector3& b = *vertices[(k + 1) % 3];
     const Vector3 edge = b - a;
     const double edge_distance = (c.p_MQ - a).cross(edge).norm() / edge.norm();
     if (edge_distance <= depth) return false;

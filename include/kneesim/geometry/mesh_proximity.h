@@ -155,10 +155,17 @@ class MeshProximity {
   // triangle's ring, which a vertex's adjacency lists would give with repeats).
   std::vector<std::int32_t> ring_offsets_;
   std::vector<std::int32_t> ring_triangles_;
-  // Per triangle: a bounding sphere (centroid, radius, m), which lets the ring scan
-  // skip the triangles that cannot be as close as its best so far.
-  std::vector<Vector3> triangle_centres_;
-  std::vector<double> triangle_radii_;
+  // Per triangle, in one cache-line pair (a query reads it where the mesh's index
+  // arrays scatter it over four places): a bounding sphere (centroid, radius, m),
+  // which lets the ring scan skip the triangles that cannot be as close as its best
+  // so far; the vertices; the unit face normal.
+  struct alignas(64) TriangleGeometry {
+    Vector3 centre;
+    double radius = 0.0;
+    Vector3 a, b, c;
+    Vector3 face_normal;
+  };
+  std::vector<TriangleGeometry> triangle_geometry_;
   struct Bvh;
   std::unique_ptr<Bvh> bvh_;
 };
