@@ -52,6 +52,7 @@ MeshContactPair::MeshContactPair(std::shared_ptr<const MeshProximity> master_A,
     cluster_centre_B_.push_back(centre);
     cluster_radius_.push_back(radius);
     cluster_nodes_.insert(cluster_nodes_.end(), nodes.begin(), nodes.end());
+    for (int i : nodes) cluster_node_positions_B_.push_back(p_BN_[i]);
     cluster_offsets_.push_back(int(cluster_nodes_.size()));
   }
   const auto& master_vertices = master_->mesh().vertices;
@@ -134,10 +135,13 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   ctx.with_stiffness = with_stiffness;
   const RigidTransform& X_AB = ctx.X_AB;
   state->last_X_AB = X_AB;
+  const SmoothGapBound& gap_bound = master_->smooth_gap_bound();
+  ctx.all_multipliers_zero = state->max_multiplier == 0;  // multipliers are pressures, >= 0
+  ctx.zero_multiplier_reach = gap_bound.scale() * ctx.normal_law.CalcPressureReach(0.0);
+  ctx.widest_zero_multiplier_reach = gap_bound.scale() * normal_law_.CalcPressureReach(0.0);
   // No node with force lies farther from the facets than this (m): the largest
   // multiplier's reach on the smooth surface, the surface's largest offset from the
   // facets, and the fade beyond an open boundary.
-  const SmoothGapBound& gap_bound = master_->smooth_gap_bound();
   const double reach = gap_bound.scale() * ctx.normal_law.CalcPressureReach(state->max_multiplier) +
                        gap_bound.global_offset() + kBoundaryFade;
 
@@ -172,7 +176,7 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
     state->cluster_far[c] = 0;
     double spare = std::numeric_limits<double>::infinity();
     for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k)
-      spare = std::min(spare, EvaluateNode(cluster_nodes_[k], ctx, state, &forces));
+      spare = std::min(spare, EvaluateNode(cluster_nodes_[k], cluster_node_positions_B_[k], ctx, state, &forces));
     state->cluster_spare_motion[c] = spare;
     state->cluster_culled_X_AB[c] = X_AB;
   }
@@ -180,21 +184,27 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   forces.AddTo(ctx.R_WA, ctx.o_A, ctx.o_B, with_stiffness, pair);
 }
 
-double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state,
+double MeshContactPair::EvaluateNode(int i, const Vector3& p_B, const NodeContext& ctx, MeshContactState* state,
                                      PointForceSum* forces) const {
-  const Vector3 y = ctx.X_AB * p_BN_[i];  // (its results are zero: see Evaluate)
+  const Vector3 y = ctx.X_AB * p_B;  // (its results are zero: see Evaluate)
 
   // Culling. A node's clearance is its facet distance at the last query less the
   // smooth surface's offset from the facets there (SmoothGapBound): it carries no
   // force while it stays within clearance - scale * reach of where it was, reach
   // the distance from the smooth surface at which its pressure starts.
   const SmoothGapBound& gap_bound = master_->smooth_gap_bound();
-  const double reach = gap_bound.scale() * ctx.normal_law.CalcPressureReach(state->multiplier[i]);
+  // (While every multiplier is zero, the usual case, its reach is the context's.)
+  const double multiplier = ctx.all_multipliers_zero ? 0.0 : state->multiplier[i];
+  const double reach =
+      ctx.all_multipliers_zero ? ctx.zero_multiplier_reach : gap_bound.scale() * ctx.normal_law.CalcPressureReach(multiplier);
   // The spare motion (returned for a culled node) is measured against the reach at
   // the sample's first penalty, the largest (the ramp only raises the penalty within
   // a sample, the commit resets it), so that it holds across samples; a culled
   // node's multiplier only falls (to its zero pressure, at the next update).
-  auto widest_reach = [&] { return gap_bound.scale() * normal_law_.CalcPressureReach(state->multiplier[i]); };
+  auto widest_reach = [&] {
+    return ctx.all_multipliers_zero ? ctx.widest_zero_multiplier_reach
+                                    : gap_bound.scale() * normal_law_.CalcPressureReach(multiplier);
+  };
   if (state->hint_triangle[i] >= 0 && state->clearance[i] > reach) {
     const double moved = (y - state->last_query_y_A[i]).norm();
     if (moved < state->clearance[i] - reach) {
@@ -241,7 +251,7 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
   // Gap, normal and their derivatives on the smooth surface through the facets;
   // the derivatives only for a node that carries pressure.
   MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, false);
-  if (!boundary && ctx.normal_law.CalcPressure(-surface.gap, state->multiplier[i]).pressure <= 0) {
+  if (!boundary && ctx.normal_law.CalcPressure(-surface.gap, multiplier).pressure <= 0) {
     state->gap[i] = surface.gap;
     return -1.0;
   }
@@ -282,7 +292,7 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
   }
   state->gap[i] = surface.gap;
   const double delta = -surface.gap;
-  const PressureAndSlope law = ctx.normal_law.CalcPressure(delta, state->multiplier[i]);
+  const PressureAndSlope law = ctx.normal_law.CalcPressure(delta, multiplier);
   if (!(weight * law.pressure > 0)) return -1.0;
   const double a = node_area_[i];
   const Vector3& n = surface.n;
@@ -303,7 +313,7 @@ double MeshContactPair::EvaluateNode(int i, const NodeContext& ctx, MeshContactS
   }
   if (ctx.friction) {
     const Vector3 anchor =
-        state->anchor_kept[i] ? state->slip_anchor_A[i] : Vector3(state->committed_X_AB * p_BN_[i]);
+        state->anchor_kept[i] ? state->slip_anchor_A[i] : Vector3(state->committed_X_AB * p_B);
     const Vector3 u = y - anchor;
     const double un = n.dot(u);
     const Vector3 u_t = u - un * n;

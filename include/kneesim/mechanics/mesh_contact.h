@@ -166,10 +166,14 @@ class MeshContactPair {
     Vector3 o_A, o_B;
     bool friction = false, with_stiffness = false;
     NormalContactLaw normal_law;  // with this sample's penalty
+    bool all_multipliers_zero = false;
+    double zero_multiplier_reach = 0.0;         // m: a zero multiplier's, at this penalty
+    double widest_zero_multiplier_reach = 0.0;  // m: at the sample's first penalty
   };
-  /// Adds the node's force to `forces`. Returns how far the node may move from here
+  /// Adds node i's force (p_B: its position in B) to `forces`. Returns how far the node may move from here
   /// and stay culled (m), or a negative number if it was queried.
-  double EvaluateNode(int i, const NodeContext& ctx, MeshContactState* state, PointForceSum* forces) const;
+  double EvaluateNode(int i, const Vector3& p_B, const NodeContext& ctx, MeshContactState* state,
+                      PointForceSum* forces) const;
 
   std::shared_ptr<const MeshProximity> master_;
   std::vector<Vector3> p_BN_;      // node positions in B, m
@@ -187,6 +191,7 @@ class MeshContactPair {
   std::vector<Vector3> cluster_centre_B_;
   std::vector<double> cluster_radius_;
   std::vector<int> cluster_offsets_, cluster_nodes_;
+  std::vector<Vector3> cluster_node_positions_B_;  // p_BN_ of cluster_nodes_, in their order (read in turn)
   Vector3 master_box_centre_A_ = Vector3::Zero(), master_box_half_A_ = Vector3::Zero();
 };
 
