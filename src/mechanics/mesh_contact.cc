@@ -55,6 +55,8 @@ MeshContactPair::MeshContactPair(std::shared_ptr<const MeshProximity> master_A,
     for (int i : nodes) cluster_node_positions_B_.push_back(p_BN_[i]);
     cluster_offsets_.push_back(int(cluster_nodes_.size()));
   }
+  slot_of_node_.assign(p_BN_.size(), -1);
+  for (std::size_t k = 0; k < cluster_nodes_.size(); ++k) slot_of_node_[cluster_nodes_[k]] = int(k);
   const auto& master_vertices = master_->mesh().vertices;
   Vector3 lo = master_vertices.front(), hi = master_vertices.front();
   for (const Vector3& v : master_vertices) {
@@ -176,7 +178,7 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
     state->cluster_far[c] = 0;
     double spare = std::numeric_limits<double>::infinity();
     for (int k = cluster_offsets_[c]; k < cluster_offsets_[c + 1]; ++k)
-      spare = std::min(spare, EvaluateNode(cluster_nodes_[k], cluster_node_positions_B_[k], ctx, state, &forces));
+      spare = std::min(spare, EvaluateNode(k, ctx, state, &forces));
     state->cluster_spare_motion[c] = spare;
     state->cluster_culled_X_AB[c] = X_AB;
   }
@@ -184,9 +186,14 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   forces.AddTo(ctx.R_WA, ctx.o_A, ctx.o_B, with_stiffness, pair);
 }
 
-double MeshContactPair::EvaluateNode(int i, const Vector3& p_B, const NodeContext& ctx, MeshContactState* state,
+double MeshContactPair::EvaluateNode(int slot, const NodeContext& ctx, MeshContactState* state,
                                      PointForceSum* forces) const {
+  const int i = cluster_nodes_[slot];
+  const Vector3& p_B = cluster_node_positions_B_[slot];
   const Vector3 y = ctx.X_AB * p_B;  // (its results are zero: see Evaluate)
+  std::int32_t& hint_triangle = state->hint_triangle[slot];
+  double& clearance = state->clearance[slot];
+  Vector3& last_query_y_A = state->last_query_y_A[slot];
 
   // Culling. A node's clearance is its facet distance at the last query less the
   // smooth surface's offset from the facets there (SmoothGapBound): it carries no
@@ -205,12 +212,9 @@ double MeshContactPair::EvaluateNode(int i, const Vector3& p_B, const NodeContex
     return ctx.all_multipliers_zero ? ctx.widest_zero_multiplier_reach
                                     : gap_bound.scale() * normal_law_.CalcPressureReach(multiplier);
   };
-  if (state->hint_triangle[i] >= 0 && state->clearance[i] > reach) {
-    const double moved = (y - state->last_query_y_A[i]).norm();
-    if (moved < state->clearance[i] - reach) {
-      state->gap[i] = state->clearance[i];
-      return state->clearance[i] - widest_reach() - moved;
-    }
+  if (hint_triangle >= 0 && clearance > reach) {
+    const double moved = (y - last_query_y_A).norm();
+    if (moved < clearance - reach) return clearance - widest_reach() - moved;  // (its gap stays the last one)
     // Beyond that ball the master's distance bound may still keep the node out of
     // reach: farther than the reach, the fade beyond a boundary and the offset of
     // the facets within its distance (at most the distance to a near triangle), no
@@ -221,33 +225,33 @@ double MeshContactPair::EvaluateNode(int i, const Vector3& p_B, const NodeContex
     // one. Its closest facet point stays within 3 times the upper bound of here, so
     // within 4 times it of the near triangle.
     const double lower = master_->CalcDistanceLowerBound(y) - kBoundaryFade;
-    if (lower > reach && moved < state->clearance[i] + lower) {
+    if (lower > reach && moved < clearance + lower) {
       std::int32_t near_triangle = -1;
       const double upper = master_->CalcDistanceUpperBound(y, &near_triangle);
       const double bound = lower - gap_bound.CalcOffset(near_triangle, 4 * upper);
       if (bound > reach) {
-        state->last_query_y_A[i] = y;
-        state->clearance[i] = bound;
+        last_query_y_A = y;
+        clearance = bound;
         state->gap[i] = bound;
         return bound - widest_reach();
       }
     }
   }
-  const ClosestPoint cp = master_->FindClosestPoint(y, state->hint_triangle[i], &state->counters);
-  state->hint_triangle[i] = cp.triangle;
-  state->last_query_y_A[i] = y;
+  const ClosestPoint cp = master_->FindClosestPoint(y, hint_triangle, &state->counters);
+  hint_triangle = cp.triangle;
+  last_query_y_A = y;
   // A node culled from here moves less than its distance d, so its closest facet
   // point then lies within 3 d of here, 4 d of this closest point's triangle: the
   // offset of the facets within that.
   const double offset = gap_bound.CalcOffset(cp.triangle, 4 * std::abs(cp.signed_distance));
-  state->clearance[i] = cp.signed_distance - offset;
+  clearance = cp.signed_distance - offset;
   state->gap[i] = cp.signed_distance;
   // Out of reach by that clearance, the node carries no force, as it would if culled
   // here: its smooth gap exceeds the pressure's reach (SmoothGapBound), and it keeps
   // its facet distance as gap. Most queried nodes are near the surface but out of
   // contact. (Beyond an open boundary the fade below sets the clearance.)
   const bool boundary = master_->IsBoundaryFeature(cp.triangle, cp.feature);
-  if (!boundary && state->clearance[i] > reach) return -1.0;
+  if (!boundary && clearance > reach) return -1.0;
   // Gap, normal and their derivatives on the smooth surface through the facets;
   // the derivatives only for a node that carries pressure.
   MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, false);
@@ -270,7 +274,7 @@ double MeshContactPair::EvaluateNode(int i, const Vector3& p_B, const NodeContex
     if (s >= kBoundaryFade) {
       // Out of reach until it has moved s - kBoundaryFade (culling above, which
       // takes off the reach as well: whatever the reach then, that is sooner).
-      state->clearance[i] = s - kBoundaryFade;
+      clearance = s - kBoundaryFade;
       state->gap[i] = std::abs(cp.signed_distance);
       return -1.0;
     }
@@ -279,7 +283,7 @@ double MeshContactPair::EvaluateNode(int i, const Vector3& p_B, const NodeContex
     // plane is 0.5 mm from the facets). A force needs s < kBoundaryFade and a gap
     // below the reach, so a distance from the facets below their sum and the
     // offset: the clearance is the facet distance less the fade and the offset.
-    state->clearance[i] = cp.signed_distance - kBoundaryFade - offset;
+    clearance = cp.signed_distance - kBoundaryFade - offset;
     const double x = s / kBoundaryFade;
     weight = 1 - x * x * (3 - 2 * x);
     if (ctx.with_stiffness && s > 0) {

@@ -61,7 +61,7 @@ void AddNodeValues(const MeshContactPair& pair, const MeshContactState& s, Surfa
 void AddMasterValues(const MeshContactPair& pair, const MeshContactState& s, SurfaceValues* v) {
   const TriangleMesh& mesh = pair.master().mesh();
   for (int i = 0; i < pair.node_count(); ++i) {
-    const std::int32_t t = s.hint_triangle[i];
+    const std::int32_t t = s.hint_triangle[pair.slot_of_node(i)];
     if (t < 0) continue;  // never queried: far from the master all along
     const Vector3 &a = mesh.vertex(t, 0), &b = mesh.vertex(t, 1), &c = mesh.vertex(t, 2);
     const Vector3 y_A = s.last_X_AB * pair.node_positions_B()[i];  // y_A is stale in skipped clusters

@@ -195,7 +195,7 @@ void Visit(A& a, RunCheckpoint& c) {
 constexpr char kMagic[8] = {'K', 'N', 'S', 'M', 'C', 'K', 'P', 'T'};
 // 2: the quadriceps wrap force; 3: the start predictor; 4: velocities; 5: word checksum;
 // 6: the contact clusters' culled poses; 7: friction anchors kept only in contact
-constexpr std::uint32_t kFormatVersion = 8;
+constexpr std::uint32_t kFormatVersion = 9;
 constexpr std::uint8_t kTypeSizes[4] = {sizeof(double), sizeof(int), sizeof(std::size_t), sizeof(void*)};
 
 }  // namespace detail

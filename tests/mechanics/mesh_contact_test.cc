@@ -1,5 +1,6 @@
 #include "kneesim/mechanics/mesh_contact.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -601,6 +602,21 @@ TEST_CASE("Augmented Lagrangian: Uzawa iterations drive the penetration below th
   double carried = 0;
   for (int i = 0; i < pair.node_count(); ++i) carried += state.multiplier[i] * pair.node_areas()[i];
   CHECK(carried == Approx(N).epsilon(law.penalty * law.penetration_tolerance * 1e-4 / N + 1e-9));
+}
+
+TEST_CASE("The culling's node slots are a permutation of the nodes", "[mechanics][contact]") {
+  // The state keeps its culling caches in cluster order (per slot); the VTK writer
+  // finds a node's hint through slot_of_node, which must name each slot once.
+  const MeshContactPair pair(std::make_shared<MeshProximity>(test::MakeSquarePatch(0.01, 10)),
+                             test::MakeSquarePatch(0.02, 12), NormalContactLaw(), FrictionLaw());
+  std::vector<int> seen(pair.node_count(), 0);
+  for (int i = 0; i < pair.node_count(); ++i) {
+    const int slot = pair.slot_of_node(i);
+    REQUIRE(slot >= 0);
+    REQUIRE(slot < pair.node_count());
+    ++seen[slot];
+  }
+  CHECK(std::count(seen.begin(), seen.end(), 1) == pair.node_count());
 }
 
 }  // namespace kneesim

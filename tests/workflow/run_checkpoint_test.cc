@@ -100,9 +100,9 @@ TEST_CASE("A missing, foreign, truncated or damaged checkpoint is refused with i
   WriteBytes(TempPath("flipped.bin"), flipped);
   refuse(TempPath("flipped.bin"), "damaged");
   std::string other_version = bytes;
-  other_version[8] = 9;  // the format version follows the 8-byte magic
+  other_version[8] = char(200);  // the format version (far from this one) follows the 8-byte magic
   WriteBytes(TempPath("version.bin"), other_version);
-  refuse(TempPath("version.bin"), "format version 9");
+  refuse(TempPath("version.bin"), "format version 200");
 }
 
 }  // namespace kneesim

@@ -50,13 +50,16 @@ struct ContactRegionSummary {
 
 /// Mutable state of one contact pair.
 struct MeshContactState {
-  std::vector<std::int32_t> hint_triangle;   ///< warm start per node, -1 none
+  // The culling's caches, per node slot (the nodes in cluster order, as the
+  // evaluation visits them: MeshContactPair::slot_of_node):
+  std::vector<std::int32_t> hint_triangle;   ///< warm start, -1 none
   /// m: the node carries no force while it stays within clearance - scale * reach
   /// of last_query_y_A (see EvaluateNode): its signed facet distance at the last
   /// query, or the master's distance bound where that culled it, less the smooth
   /// surface's offset from the facets (SmoothGapBound) and any boundary fade.
   std::vector<double> clearance;
   std::vector<Vector3> last_query_y_A;       ///< node position in A at the last query or bound, m
+  // Per node:
   std::vector<double> multiplier;            ///< augmented-Lagrangian lambda_i, Pa
   double penalty_scale = 1.0;                ///< k_pen / initial k_pen in this sample's updates
   double max_multiplier = 0.0;               ///< max_i lambda_i, Pa (bounds every node's reach)
@@ -78,7 +81,7 @@ struct MeshContactState {
   bool has_committed = false;                ///< false: no slip history yet (no friction)
   // Results of the last evaluation, per node (pressure, slip and force are zero off the pressed nodes):
   std::vector<Vector3> y_A;        ///< node position in A, m (set for the pressed nodes only)
-  std::vector<double> gap;         ///< signed gap g_i, m (out of reach: its facet distance or clearance, positive)
+  std::vector<double> gap;         ///< signed gap g_i, m (out of reach: its facet distance or bound at its last query)
   std::vector<double> pressure;    ///< p_i, Pa
   std::vector<Vector3> slip_t_A;   ///< tangential friction slip u_t, m, A (0 if no friction)
   std::vector<Vector3> force_B_W;  ///< f_i on B, N, W
@@ -129,6 +132,8 @@ class MeshContactPair {
   const std::vector<Vector3>& node_positions_B() const { return p_BN_; }
   const std::vector<double>& node_areas() const { return node_area_; }
   const NormalContactLaw& normal_law() const { return normal_law_; }
+  /// Where node i's culling caches are in a MeshContactState (its slot).
+  int slot_of_node(int i) const { return slot_of_node_[i]; }
   const FrictionLaw& friction_law() const { return friction_law_; }
 
   /// A state sized for this pair, with no history.
@@ -170,10 +175,9 @@ class MeshContactPair {
     double zero_multiplier_reach = 0.0;         // m: a zero multiplier's, at this penalty
     double widest_zero_multiplier_reach = 0.0;  // m: at the sample's first penalty
   };
-  /// Adds node i's force (p_B: its position in B) to `forces`. Returns how far the node may move from here
+  /// Adds the force of the node in `slot` to `forces`. Returns how far the node may move from here
   /// and stay culled (m), or a negative number if it was queried.
-  double EvaluateNode(int i, const Vector3& p_B, const NodeContext& ctx, MeshContactState* state,
-                      PointForceSum* forces) const;
+  double EvaluateNode(int slot, const NodeContext& ctx, MeshContactState* state, PointForceSum* forces) const;
 
   std::shared_ptr<const MeshProximity> master_;
   std::vector<Vector3> p_BN_;      // node positions in B, m
@@ -190,8 +194,9 @@ class MeshContactPair {
   // while it has moved less than their smallest spare motion.
   std::vector<Vector3> cluster_centre_B_;
   std::vector<double> cluster_radius_;
-  std::vector<int> cluster_offsets_, cluster_nodes_;
-  std::vector<Vector3> cluster_node_positions_B_;  // p_BN_ of cluster_nodes_, in their order (read in turn)
+  std::vector<int> cluster_offsets_, cluster_nodes_;  // cluster_nodes_[slot]: the node in that slot
+  std::vector<Vector3> cluster_node_positions_B_;     // per slot: the node's p_BN_ (read in turn)
+  std::vector<int> slot_of_node_;
   Vector3 master_box_centre_A_ = Vector3::Zero(), master_box_half_A_ = Vector3::Zero();
 };
 
