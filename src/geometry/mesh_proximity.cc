@@ -269,6 +269,12 @@ bool MeshProximity::IsBoundaryFeature(std::int32_t t, TriangleFeature feature) c
 }
 
 ClosestPoint MeshProximity::EvaluateTriangle(const Vector3& p, std::int32_t t) const {
+  ClosestPoint result = MeasureTriangle(p, t);
+  SignAnswer(p, &result);
+  return result;
+}
+
+ClosestPoint MeshProximity::MeasureTriangle(const Vector3& p, std::int32_t t) const {
   const TriangleGeometry& g = triangle_geometry_[t];
   const auto [q, feature] = CalcClosestPointOnTriangle(p, g.a, g.b, g.c);
   ClosestPoint result;
@@ -276,16 +282,22 @@ ClosestPoint MeshProximity::EvaluateTriangle(const Vector3& p, std::int32_t t) c
   result.feature = feature;
   result.p_MQ = q;
   const Vector3 d = p - q;
-  const double distance = d.norm();
-  const Vector3 pseudonormal = feature == TriangleFeature::kFace ? g.face_normal : CalcFeaturePseudonormal(t, feature);
-  const double sign = d.dot(pseudonormal) >= 0 ? 1.0 : -1.0;
-  result.signed_distance = sign * distance;
-  if (feature == TriangleFeature::kFace || distance < kNormalFromDirectionMinDistance) {
-    result.n_M = pseudonormal;
-  } else {
-    result.n_M = sign * d / distance;
+  result.signed_distance = d.norm();
+  if (feature == TriangleFeature::kFace) {  // the face normal is at hand: signed now
+    if (!(d.dot(g.face_normal) >= 0)) result.signed_distance = -result.signed_distance;
+    result.n_M = g.face_normal;
   }
   return result;
+}
+
+void MeshProximity::SignAnswer(const Vector3& p, ClosestPoint* answer) const {
+  if (answer->feature == TriangleFeature::kFace) return;
+  const Vector3 d = p - answer->p_MQ;
+  const double distance = answer->signed_distance;  // unsigned so far
+  const Vector3 pseudonormal = CalcFeaturePseudonormal(answer->triangle, answer->feature);
+  const double sign = d.dot(pseudonormal) >= 0 ? 1.0 : -1.0;
+  answer->signed_distance = sign * distance;
+  answer->n_M = distance < kNormalFromDirectionMinDistance ? pseudonormal : Vector3(sign * d / distance);
 }
 
 std::int32_t MeshProximity::FindBestInRing(const Vector3& p, const ClosestPoint& around_answer) const {
@@ -339,7 +351,7 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
   if (hint < 0 || hint >= std::int32_t(mesh_.triangle_count())) hint = distance_bound_.FindNearTriangle(p);
   if (hint < 0) return FindClosestPointGlobal(p, counters);
   if (counters) ++counters->local_queries;
-  ClosestPoint best = EvaluateTriangle(p, hint);
+  ClosestPoint best = MeasureTriangle(p, hint);
   // Near the surface (within local_trust_distance_) a face-interior projection onto
   // the hint is the answer: the surface cannot fold back within a triangle's size.
   // Otherwise walk to the closest neighbour until none is closer. A walk that ends
@@ -348,9 +360,12 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
   // rely on far distances being true (they cull nodes by them). The walk comes
   // first even from a far hint: a node that slid some triangles along the surface
   // since its last query is found again by walking.
-  auto trusted = [&](const ClosestPoint& answer) {
-    return std::abs(answer.signed_distance) > local_trust_distance_ ? FindClosestPointGlobal(p, &answer, counters)
-                                                                     : answer;
+  // Answers on an edge or a vertex stay unsigned (MeasureTriangle) until returned: a
+  // walk passes most of them on, and their pseudonormals are scattered in memory.
+  auto trusted = [&](ClosestPoint answer) {
+    if (std::abs(answer.signed_distance) > local_trust_distance_) return FindClosestPointGlobal(p, &answer, counters);
+    SignAnswer(p, &answer);
+    return answer;
   };
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     if (best.feature == TriangleFeature::kFace && IsFaceAnswerFinal(best)) return trusted(best);
@@ -360,7 +375,7 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
     // the edge is part of it.
     const int edge = EdgeIndexOf(best.feature);
     if (edge >= 0 && edge_neighbour_[best.triangle][edge] >= 0) {
-      const ClosestPoint across = EvaluateTriangle(p, edge_neighbour_[best.triangle][edge]);
+      const ClosestPoint across = MeasureTriangle(p, edge_neighbour_[best.triangle][edge]);
       if (across.feature == TriangleFeature::kFace && IsFaceAnswerFinal(across)) {
         if (counters) ++counters->walk_steps;
         return trusted(across);
@@ -368,7 +383,7 @@ ClosestPoint MeshProximity::FindClosestPoint(const Vector3& p, std::int32_t hint
     }
     const double best_distance = std::abs(best.signed_distance);
     const std::int32_t ring_best = FindBestInRing(p, best);
-    const ClosestPoint candidate_best = ring_best == best.triangle ? best : EvaluateTriangle(p, ring_best);
+    const ClosestPoint candidate_best = ring_best == best.triangle ? best : MeasureTriangle(p, ring_best);
     if (counters) ++counters->walk_steps;
     if (candidate_best.triangle == best.triangle) return trusted(best);  // a local minimum over the ring
     if (best.feature == TriangleFeature::kFace &&

@@ -127,6 +127,10 @@ class MeshProximity {
 
  private:
   ClosestPoint EvaluateTriangle(const Vector3& p_MP, std::int32_t triangle) const;
+  /// As EvaluateTriangle, but an answer on an edge or a vertex is left unsigned (its
+  /// signed_distance the distance, no normal) until SignAnswer.
+  ClosestPoint MeasureTriangle(const Vector3& p_MP, std::int32_t triangle) const;
+  void SignAnswer(const Vector3& p_MP, ClosestPoint* answer) const;
   bool IsFaceAnswerFinal(const ClosestPoint& face_answer) const;
   /// The closest triangle to `p_MP` among `around_answer`'s triangle and those sharing
   /// a vertex with it, by unsigned distance; at equal distance a face-interior answer
