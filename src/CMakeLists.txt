@@ -35,6 +35,7 @@ endfunction()
 # common: errors, units, hashes, input files
 kneesim_layer(common
   SOURCES
+    common/atomic_file.cc
     common/error.cc
     common/hash.cc
     common/input_file.cc

@@ -25,11 +25,18 @@ add_executable(kneesim_tests
   geometry/plane_cut_test.cc
   numerics/implicit_integrator_test.cc
   mechanics/contact_law_test.cc
+  mechanics/friction_law_test.cc
+  mechanics/pair_wrench_test.cc
+  mechanics/tension_spring_test.cc
+  numerics/newton_solver_test.cc
+  geometry/distance_bound_grid_test.cc
   mechanics/mesh_contact_test.cc
   mechanics/point_force_sum_test.cc
   mechanics/rigid_body_test.cc
   mechanics/cable_wrap_test.cc
   model/knee_equilibrium_test.cc
+  model/load_split_test.cc
+  model/knee_state_snapshot_test.cc
   model/knee_dynamics_test.cc
   solvers/cycle_solver_test.cc
   solvers/quasi_static_cycle_test.cc
@@ -49,6 +56,7 @@ add_executable(kneesim_tests
   apps/slurm_script_test.cc
   apps/study_command_test.cc
   config/configuration_test.cc
+  config/parameter_registry_test.cc
   workflow/knee_validation_test.cc
   workflow/resurfacing_study_validation_test.cc
   workflow/simulation_run_test.cc

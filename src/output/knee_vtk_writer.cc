@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "kneesim/common/atomic_file.h"
 #include "kneesim/common/error.h"
 #include "kneesim/common/units.h"
 #include "kneesim/geometry/mesh_proximity.h"

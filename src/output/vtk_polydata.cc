@@ -3,8 +3,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "kneesim/common/atomic_file.h"
 #include "kneesim/common/error.h"
-#include "kneesim/output/run_summary.h"
 
 namespace kneesim {
 namespace {

@@ -4,8 +4,8 @@
 #include <fstream>
 #include <system_error>
 
+#include "kneesim/common/atomic_file.h"
 #include "kneesim/common/error.h"
-#include "kneesim/output/run_summary.h"
 
 namespace kneesim {
 

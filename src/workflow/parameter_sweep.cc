@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "kneesim/common/atomic_file.h"
 #include "kneesim/common/error.h"
 #include "kneesim/common/hash.h"
 #include "kneesim/common/input_file.h"

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "kneesim/common/atomic_file.h"
 #include "kneesim/common/error.h"
 #include "kneesim/common/field_list.h"
 #include "kneesim/common/hash.h"

@@ -7,15 +7,16 @@
 #include <memory>
 #include <sstream>
 
+#include "kneesim/common/atomic_file.h"
 #include "kneesim/common/error.h"
 #include "kneesim/common/hash.h"
 #include "kneesim/common/input_file.h"
 #include "kneesim/common/units.h"
 #include "kneesim/config/configuration.h"
 #include "kneesim/config/parameter_registry.h"
+#include "kneesim/geometry/mesh_io.h"
 #include "kneesim/implant/implant_placement_check.h"
 #include "kneesim/model/knee_model.h"
-#include "kneesim/geometry/mesh_io.h"
 #include "kneesim/output/knee_vtk_writer.h"
 #include "kneesim/output/results_table.h"
 #include "kneesim/solvers/cycle_solver.h"

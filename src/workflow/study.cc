@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kneesim/common/atomic_file.h"
 #include "kneesim/common/error.h"
 #include "kneesim/output/results_csv_reader.h"
 #include "kneesim/output/run_summary.h"

@@ -61,8 +61,4 @@ double CalcLateralForce(const SampleResult& result);
 nlohmann::json ToJson(const Peak& peak);
 nlohmann::json ToJson(const RunSummary& summary);
 
-/// Writes `content` to `path` through a temporary file and a rename, so the file is
-/// either the old one or complete. Throws InputError naming the path on failure.
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
-
 }  // namespace kneesim
