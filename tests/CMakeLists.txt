@@ -22,6 +22,7 @@ add_executable(kneesim_tests
   implant/implant_description_io_test.cc
   implant/parametric_implant_test.cc
   implant/native_patella_test.cc
+  implant/polyethylene_thickness_test.cc
   geometry/plane_cut_test.cc
   numerics/implicit_integrator_test.cc
   mechanics/contact_law_test.cc
@@ -69,6 +70,7 @@ add_executable(kneesim_tests
   workflow/moment_regression_test.cc
   apps/run_resume_test.cc
   output/results_csv_reader_test.cc
+  output/vtk_polydata_test.cc
   output/opensim_export_test.cc
   output/published_comparison_test.cc
   fe/calculix_deck_test.cc
