@@ -647,257 +647,262 @@ CondyleCircleFit FitCondyleCircle(const TriangleMesh& femur, bool lateral, doubl
 }
 
 
-ImplantDescription ImportOpenSimImplant(const OpenSimImportOptions& options,
-                                        OpenSimImportReport* report) {
-  const ModelReader r(options.osim_path);
-  const std::filesystem::path mesh_dir =
-      options.mesh_dir.empty() ? options.osim_path.parent_path() : options.mesh_dir;
+namespace {
 
+// The import's steps, in order, sharing what each finds: the implant frames on
+// their bones, G (axes and origin), the seated tibio-femoral and patello-femoral
+// poses, the parts in G, the soft-tissue landmarks and the centre of rotation.
+class OpenSimImport {
+ public:
+  OpenSimImport(const OpenSimImportOptions& options, OpenSimImportReport* report)
+      : options_(options),
+        r_(options.osim_path),
+        mesh_dir_(options.mesh_dir.empty() ? options.osim_path.parent_path() : options.mesh_dir),
+        rep_(report ? *report : local_report_) {}
+
+  ImplantDescription Run() {
+    ReadImplantFrames();
+    PlaceGround();
+    SeatFemur();
+    SeatPatella();
+    ImplantDescription implant = AssembleParts();
+    ReadSoftTissueLandmarks(&implant.landmarks);
+    FitCentreOfRotation(implant);
+    FillReport();
+    return implant;
+  }
+
+ private:
   // 1. Implant frames on their bones (PhysicalOffsetFrame translation/orientation).
-  auto implant_frame = [&](const std::string& body_name, const std::string& frame_name) {
-    const XMLElement* body = r.Require(r.model(), "Body", body_name, "body");
-    const XMLElement* frame = r.Require(body, "PhysicalOffsetFrame", frame_name, "implant frame");
+  RigidTransform ImplantFrame(const std::string& body_name, const std::string& frame_name) const {
+    const XMLElement* body = r_.Require(r_.model(), "Body", body_name, "body");
+    const XMLElement* frame = r_.Require(body, "PhysicalOffsetFrame", frame_name, "implant frame");
     std::string owner;
-    const RigidTransform X = r.FrameInBody(frame, &owner);
+    const RigidTransform X = r_.FrameInBody(frame, &owner);
     if (owner != body_name) {
-      throw InputError(r.source(), Where(frame), "frame is on body '" + owner + "', not '" +
-                                                     body_name + "'");
+      throw InputError(r_.source(), Where(frame), "frame is on body '" + owner + "', not '" + body_name + "'");
     }
     return X;
-  };
-  const RigidTransform X_femur_fimp = implant_frame(options.femur_body, options.femur_implant_frame);
-  const RigidTransform X_tibia_timp = implant_frame(options.tibia_body, options.tibia_implant_frame);
-  const RigidTransform X_patella_pimp =
-      implant_frame(options.patella_body, options.patella_implant_frame);
+  }
 
-  auto read = [&](const std::string& file) {
-    const std::filesystem::path path = mesh_dir / file;
+  void ReadImplantFrames() {
+    X_femur_fimp_ = ImplantFrame(options_.femur_body, options_.femur_implant_frame);
+    X_tibia_timp_ = ImplantFrame(options_.tibia_body, options_.tibia_implant_frame);
+    X_patella_pimp_ = ImplantFrame(options_.patella_body, options_.patella_implant_frame);
+  }
+
+  TriangleMesh Read(const std::string& file) const {
+    const std::filesystem::path path = mesh_dir_ / file;
     if (!std::filesystem::is_regular_file(path)) {
       throw InputError(path.string(), "", "the mesh file does not exist");
     }
     MeshReadOptions read_options;
-    read_options.unit = options.mesh_unit;
+    read_options.unit = options_.mesh_unit;
     return ReadMeshFile(path, read_options);
-  };
+  }
   // A contact mesh is refused with degenerate triangles, as an implant description's is.
-  auto read_contact = [&](const std::string& file) {
-    TriangleMesh mesh = read(file);
-    RefuseDegenerateContactMesh(mesh, (mesh_dir / file).string());
+  TriangleMesh ReadContact(const std::string& file) const {
+    TriangleMesh mesh = Read(file);
+    RefuseDegenerateContactMesh(mesh, (mesh_dir_ / file).string());
     return mesh;
-  };
-  auto read_optional = [&](const std::string& file) {
-    return file.empty() ? TriangleMesh{} : read(file);
-  };
+  }
+  TriangleMesh ReadOptional(const std::string& file) const { return file.empty() ? TriangleMesh{} : Read(file); }
 
   // 2. G's axes: the insert frame's axes relabelled as kneesim's (the signed
   // permutation nearest to the insert's axes seen in the tibia's kneesim axes).
-  const RotationMatrix M = OpenSimToKneesimAxes();
-  const RotationMatrix A = M * X_tibia_timp.linear();  // insert axes in tibia-kneesim axes
-  RotationMatrix P = RotationMatrix::Zero();
-  for (int col = 0; col < 3; ++col) {
-    Eigen::Index row = 0;
-    A.col(col).cwiseAbs().maxCoeff(&row);
-    P(row, col) = A(row, col) > 0 ? 1.0 : -1.0;
-  }
-  if (!(std::abs(P.determinant() - 1.0) < 1e-9)) {
-    throw InputError(r.source(), options.tibia_implant_frame,
-                     "the insert frame's axes are not near any axis permutation of the tibia's");
-  }
-  // R_G_timp = P, so R_G_tibia = P * R_tibia_timp^T.
-  RigidTransform X_G_tibia = RigidTransform::Identity();
-  X_G_tibia.linear() = P * X_tibia_timp.linear().transpose();
-
   // 3. Origin O: midpoint of the insert's dwell points (middles of the lowest
   // regions of its articular patch, medial x < middle of the patch, lateral x >).
-  TriangleMesh insert_patch = Transformed(read_contact(options.insert_contact_file),
-                                          X_G_tibia * X_tibia_timp);
-  const auto bounds = insert_patch.CalcBounds();
-  const double split = 0.5 * (bounds[0].x() + bounds[1].x());
-  const Vector3 dwell_medial0 = LowestRegionCentroid(insert_patch, split, false);
-  const Vector3 dwell_lateral0 = LowestRegionCentroid(insert_patch, split, true);
-  const Vector3 p_G0_O = 0.5 * (dwell_medial0 + dwell_lateral0);
-  X_G_tibia.translation() = -p_G0_O;
-  RigidTransform shift = RigidTransform::Identity();
-  shift.translation() = -p_G0_O;
-  insert_patch.Transform(shift);
-  const RigidTransform X_G_timp = X_G_tibia * X_tibia_timp;
+  void PlaceGround() {
+    const RotationMatrix M = OpenSimToKneesimAxes();
+    const RotationMatrix A = M * X_tibia_timp_.linear();  // insert axes in tibia-kneesim axes
+    RotationMatrix P = RotationMatrix::Zero();
+    for (int col = 0; col < 3; ++col) {
+      Eigen::Index row = 0;
+      A.col(col).cwiseAbs().maxCoeff(&row);
+      P(row, col) = A(row, col) > 0 ? 1.0 : -1.0;
+    }
+    if (!(std::abs(P.determinant() - 1.0) < 1e-9)) {
+      throw InputError(r_.source(), options_.tibia_implant_frame,
+                       "the insert frame's axes are not near any axis permutation of the tibia's");
+    }
+    // R_G_timp = P, so R_G_tibia = P * R_tibia_timp^T.
+    X_G_tibia_ = RigidTransform::Identity();
+    X_G_tibia_.linear() = P * X_tibia_timp_.linear().transpose();
+
+    insert_patch_ = Transformed(ReadContact(options_.insert_contact_file), X_G_tibia_ * X_tibia_timp_);
+    const auto bounds = insert_patch_.CalcBounds();
+    const double split = 0.5 * (bounds[0].x() + bounds[1].x());
+    dwell_medial0_ = LowestRegionCentroid(insert_patch_, split, false);
+    dwell_lateral0_ = LowestRegionCentroid(insert_patch_, split, true);
+    p_G0_O_ = 0.5 * (dwell_medial0_ + dwell_lateral0_);
+    X_G_tibia_.translation() = -p_G0_O_;
+    RigidTransform shift = RigidTransform::Identity();
+    shift.translation() = -p_G0_O_;
+    insert_patch_.Transform(shift);
+    X_G_timp_ = X_G_tibia_ * X_tibia_timp_;
+  }
+
+  RigidTransform FemurPose(const CoordinateValues& q) const {  // X_G_femur
+    const JointPose knee = EvaluateCustomJoint(r_, options_.knee_joint, q);
+    if (knee.parent_body != options_.femur_body || knee.child_body != options_.tibia_body) {
+      throw InputError(r_.source(), "CustomJoint " + options_.knee_joint,
+                       "joins '" + knee.parent_body + "' to '" + knee.child_body + "', expected '" +
+                           options_.femur_body + "' to '" + options_.tibia_body + "'");
+    }
+    return RigidTransform(X_G_tibia_ * knee.X_parent_child.inverse());
+  }
+  Eigen::Vector2d CondyleClearances(const CoordinateValues& q) const {
+    const TriangleMesh femur = Transformed(femur_patch_F_, FemurPose(q) * X_femur_fimp_);
+    return Eigen::Vector2d(CondyleClearance(femur, insert_patch_, false),
+                           CondyleClearance(femur, insert_patch_, true));
+  }
 
   // 4. Tibio-femoral pose: the model's default coordinates, knee flexion 0; then,
   // if asked, the adduction and the proximal translation re-solved so both condyles
   // just touch the insert (Newton on the two closest-approach distances).
-  const auto knee_defaults = DefaultCoordinates(r, options.knee_joint);
-  CoordinateValues knee_q(knee_defaults.begin(), knee_defaults.end());
-  RequireCoordinate(r, options.knee_joint, knee_q, options.knee_flexion_coordinate);
-  knee_q[options.knee_flexion_coordinate] = 0.0;
-  const TriangleMesh femur_patch_F = read_contact(options.femoral_contact_file);
-  auto femur_pose = [&](const CoordinateValues& q) {
-    const JointPose knee = EvaluateCustomJoint(r, options.knee_joint, q);
-    if (knee.parent_body != options.femur_body || knee.child_body != options.tibia_body) {
-      throw InputError(r.source(), "CustomJoint " + options.knee_joint,
-                       "joins '" + knee.parent_body + "' to '" + knee.child_body +
-                           "', expected '" + options.femur_body + "' to '" +
-                           options.tibia_body + "'");
+  void SeatFemur() {
+    knee_defaults_ = DefaultCoordinates(r_, options_.knee_joint);
+    knee_q_ = CoordinateValues(knee_defaults_.begin(), knee_defaults_.end());
+    RequireCoordinate(r_, options_.knee_joint, knee_q_, options_.knee_flexion_coordinate);
+    knee_q_[options_.knee_flexion_coordinate] = 0.0;
+    femur_patch_F_ = ReadContact(options_.femoral_contact_file);
+    {
+      const Eigen::Vector2d g = CondyleClearances(knee_q_);
+      rep_.unseated_condyle_clearance_medial = g(0);
+      rep_.unseated_condyle_clearance_lateral = g(1);
     }
-    return RigidTransform(X_G_tibia * knee.X_parent_child.inverse());  // X_G_femur
-  };
-  auto condyle_clearances = [&](const CoordinateValues& q) {
-    const TriangleMesh femur = Transformed(femur_patch_F, femur_pose(q) * X_femur_fimp);
-    return Eigen::Vector2d(CondyleClearance(femur, insert_patch, false),
-                           CondyleClearance(femur, insert_patch, true));
-  };
-  OpenSimImportReport local;
-  OpenSimImportReport& rep = report ? *report : local;
-  rep.knee_coordinates_model = knee_defaults;
-  {
-    const Eigen::Vector2d g = condyle_clearances(knee_q);
-    rep.unseated_condyle_clearance_medial = g(0);
-    rep.unseated_condyle_clearance_lateral = g(1);
+    if (options_.seat_femur_on_insert) SolveFemurSeating();
+    X_G_femur_ = FemurPose(knee_q_);
+    X_G_fimp_ = X_G_femur_ * X_femur_fimp_;
+    femur_patch_ = Transformed(femur_patch_F_, X_G_fimp_);
   }
-  if (options.seat_femur_on_insert) {
-    RequireCoordinate(r, options.knee_joint, knee_q, options.knee_adduction_coordinate);
-    RequireCoordinate(r, options.knee_joint, knee_q, options.knee_proximal_coordinate);
-    const std::string& add = options.knee_adduction_coordinate;
-    const std::string& ty = options.knee_proximal_coordinate;
+
+  void SolveFemurSeating() {
+    RequireCoordinate(r_, options_.knee_joint, knee_q_, options_.knee_adduction_coordinate);
+    RequireCoordinate(r_, options_.knee_joint, knee_q_, options_.knee_proximal_coordinate);
+    const std::string& add = options_.knee_adduction_coordinate;
+    const std::string& ty = options_.knee_proximal_coordinate;
     constexpr double kTolerance = 1e-7;  // m: far below mesh precision (float STL ~1e-8 m)
     constexpr double kStepRotation = 1e-4, kStepTranslation = 1e-5;  // rad, m
-    bool converged = false;
-    for (int iteration = 0; iteration < 30 && !converged; ++iteration) {
-      const Eigen::Vector2d g = condyle_clearances(knee_q);
-      if (g.cwiseAbs().maxCoeff() < kTolerance) {
-        converged = true;
-        break;
-      }
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      const Eigen::Vector2d g = CondyleClearances(knee_q_);
+      if (g.cwiseAbs().maxCoeff() < kTolerance) return;
       Eigen::Matrix2d J;
-      CoordinateValues q = knee_q;
+      CoordinateValues q = knee_q_;
       q[add] += kStepRotation;
-      J.col(0) = (condyle_clearances(q) - g) / kStepRotation;
-      q = knee_q;
+      J.col(0) = (CondyleClearances(q) - g) / kStepRotation;
+      q = knee_q_;
       q[ty] += kStepTranslation;
-      J.col(1) = (condyle_clearances(q) - g) / kStepTranslation;
+      J.col(1) = (CondyleClearances(q) - g) / kStepTranslation;
       const Eigen::Vector2d step = J.fullPivLu().solve(-g);
       if (!step.allFinite()) break;
-      knee_q[add] += step(0);
-      knee_q[ty] += step(1);
+      knee_q_[add] += step(0);
+      knee_q_[ty] += step(1);
     }
-    if (!converged) {
-      throw InputError(r.source(), "CustomJoint " + options.knee_joint,
-                       "could not seat the femoral component on the insert by varying '" + add +
-                           "' and '" + ty + "'");
-    }
+    throw InputError(r_.source(), "CustomJoint " + options_.knee_joint,
+                     "could not seat the femoral component on the insert by varying '" + add + "' and '" + ty + "'");
   }
-  const RigidTransform X_G_femur = femur_pose(knee_q);
-  const RigidTransform X_G_fimp = X_G_femur * X_femur_fimp;
-  TriangleMesh femur_patch = Transformed(femur_patch_F, X_G_fimp);
+
+  RigidTransform PatellaPose(const CoordinateValues& q) const {  // X_G_patella
+    const JointPose pf = EvaluateCustomJoint(r_, options_.patellofemoral_joint, q);
+    if (pf.parent_body != options_.femur_body || pf.child_body != options_.patella_body) {
+      throw InputError(r_.source(), "CustomJoint " + options_.patellofemoral_joint,
+                       "joins '" + pf.parent_body + "' to '" + pf.child_body + "', expected '" +
+                           options_.femur_body + "' to '" + options_.patella_body + "'");
+    }
+    return RigidTransform(X_G_femur_ * pf.X_parent_child);
+  }
+  double DomeClearanceAt(const CoordinateValues& q) const {
+    return DomeClearance(Transformed(dome_F_, PatellaPose(q) * X_patella_pimp_), femur_patch_);
+  }
 
   // 5. Patello-femoral pose: the model's defaults; then, if asked, the anterior
   // translation re-solved so the dome just touches the femoral patch (secant).
-  const auto pf_defaults = DefaultCoordinates(r, options.patellofemoral_joint);
-  CoordinateValues pf_q(pf_defaults.begin(), pf_defaults.end());
-  const TriangleMesh dome_F = read_contact(options.patella_contact_file);
-  auto patella_pose = [&](const CoordinateValues& q) {
-    const JointPose pf = EvaluateCustomJoint(r, options.patellofemoral_joint, q);
-    if (pf.parent_body != options.femur_body || pf.child_body != options.patella_body) {
-      throw InputError(r.source(), "CustomJoint " + options.patellofemoral_joint,
-                       "joins '" + pf.parent_body + "' to '" + pf.child_body + "', expected '" +
-                           options.femur_body + "' to '" + options.patella_body + "'");
-    }
-    return RigidTransform(X_G_femur * pf.X_parent_child);  // X_G_patella
-  };
-  auto dome_clearance = [&](const CoordinateValues& q) {
-    return DomeClearance(Transformed(dome_F, patella_pose(q) * X_patella_pimp), femur_patch);
-  };
-  rep.patellofemoral_coordinates_model = pf_defaults;
-  rep.unseated_dome_clearance = dome_clearance(pf_q);
-  if (options.seat_patella_on_femur) {
-    RequireCoordinate(r, options.patellofemoral_joint, pf_q, options.patella_anterior_coordinate);
-    const std::string& tx = options.patella_anterior_coordinate;
+  void SeatPatella() {
+    pf_defaults_ = DefaultCoordinates(r_, options_.patellofemoral_joint);
+    pf_q_ = CoordinateValues(pf_defaults_.begin(), pf_defaults_.end());
+    dome_F_ = ReadContact(options_.patella_contact_file);
+    rep_.unseated_dome_clearance = DomeClearanceAt(pf_q_);
+    if (options_.seat_patella_on_femur) SolvePatellaSeating();
+    X_G_patella_ = PatellaPose(pf_q_);
+    X_G_pimp_ = X_G_patella_ * X_patella_pimp_;
+  }
+
+  void SolvePatellaSeating() {
+    RequireCoordinate(r_, options_.patellofemoral_joint, pf_q_, options_.patella_anterior_coordinate);
+    const std::string& tx = options_.patella_anterior_coordinate;
     constexpr double kTolerance = 1e-7;  // m
-    double x0 = pf_q[tx], g0 = dome_clearance(pf_q);
-    double x1 = x0 - g0, g1 = 0.0;  // first guess: the clearance along the coordinate
-    bool converged = std::abs(g0) < kTolerance;
-    for (int iteration = 0; iteration < 30 && !converged; ++iteration) {
-      pf_q[tx] = x1;
-      g1 = dome_clearance(pf_q);
-      if (std::abs(g1) < kTolerance) {
-        converged = true;
-        break;
-      }
+    double x0 = pf_q_[tx], g0 = DomeClearanceAt(pf_q_);
+    if (std::abs(g0) < kTolerance) return;
+    double x1 = x0 - g0;  // first guess: the clearance along the coordinate
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      pf_q_[tx] = x1;
+      const double g1 = DomeClearanceAt(pf_q_);
+      if (std::abs(g1) < kTolerance) return;
       if (!(std::abs(g1 - g0) > 0)) break;
       const double x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
       x0 = x1;
       g0 = g1;
       x1 = x2;
     }
-    if (!converged) {
-      throw InputError(r.source(), "CustomJoint " + options.patellofemoral_joint,
-                       "could not seat the patellar button on the femoral component by "
-                       "varying '" + tx + "'");
-    }
+    throw InputError(r_.source(), "CustomJoint " + options_.patellofemoral_joint,
+                     "could not seat the patellar button on the femoral component by varying '" + tx + "'");
   }
-  const RigidTransform X_G_patella = patella_pose(pf_q);
-  const RigidTransform X_G_pimp = X_G_patella * X_patella_pimp;
 
   // 6. The parts in G.
-  ImplantDescription implant;
-  implant.name = "OpenSim implant " + options.osim_path.filename().string();
-  implant.source = options.osim_path.string();
-  implant.femoral_component.name = "femoral_component";
-  implant.femoral_component.contact_surface_G = std::move(femur_patch);
-  implant.femoral_component.body_G =
-      Transformed(read_optional(options.femoral_body_file), X_G_fimp);
-  implant.tibial_insert.name = "tibial_insert";
-  implant.tibial_insert.contact_surface_G = std::move(insert_patch);
-  implant.tibial_insert.body_G = Transformed(read_optional(options.insert_body_file), X_G_timp);
-  implant.patellar_button.name = "patellar_button";
-  implant.patellar_button.contact_surface_G = Transformed(dome_F, X_G_pimp);
-  implant.patellar_button.body_G =
-      Transformed(read_optional(options.patella_body_file), X_G_pimp);
-  implant.patella_bone.name = "patella_bone";
-  implant.patella_bone.body_G = Transformed(read_optional(options.patella_bone_file), X_G_patella);
+  ImplantDescription AssembleParts() {
+    ImplantDescription implant;
+    implant.name = "OpenSim implant " + options_.osim_path.filename().string();
+    implant.source = options_.osim_path.string();
+    implant.femoral_component.name = "femoral_component";
+    implant.femoral_component.contact_surface_G = std::move(femur_patch_);
+    implant.femoral_component.body_G = Transformed(ReadOptional(options_.femoral_body_file), X_G_fimp_);
+    implant.tibial_insert.name = "tibial_insert";
+    implant.tibial_insert.contact_surface_G = std::move(insert_patch_);
+    implant.tibial_insert.body_G = Transformed(ReadOptional(options_.insert_body_file), X_G_timp_);
+    implant.patellar_button.name = "patellar_button";
+    implant.patellar_button.contact_surface_G = Transformed(dome_F_, X_G_pimp_);
+    implant.patellar_button.body_G = Transformed(ReadOptional(options_.patella_body_file), X_G_pimp_);
+    implant.patella_bone.name = "patella_bone";
+    implant.patella_bone.body_G = Transformed(ReadOptional(options_.patella_bone_file), X_G_patella_);
+    implant.landmarks.dwell_point_medial_G = dwell_medial0_ - p_G0_O_;
+    implant.landmarks.dwell_point_lateral_G = dwell_lateral0_ - p_G0_O_;
+    return implant;
+  }
 
-  // 7. Landmarks.
-  ImplantLandmarks& lm = implant.landmarks;
-  lm.dwell_point_medial_G = dwell_medial0 - p_G0_O;
-  lm.dwell_point_lateral_G = dwell_lateral0 - p_G0_O;
+  Vector3 ToG(const PathEnd& end) const {
+    if (end.body == options_.femur_body) return X_G_femur_ * end.location;
+    if (end.body == options_.tibia_body) return X_G_tibia_ * end.location;
+    if (end.body == options_.patella_body) return X_G_patella_ * end.location;
+    throw InputError(r_.source(), "path point", "on body '" + end.body + "', not on the femur, tibia or patella");
+  }
 
-  auto to_G = [&](const PathEnd& end) -> Vector3 {
-    if (end.body == options.femur_body) return X_G_femur * end.location;
-    if (end.body == options.tibia_body) return X_G_tibia * end.location;
-    if (end.body == options.patella_body) return X_G_patella * end.location;
-    throw InputError(r.source(), "path point", "on body '" + end.body +
-                                                   "', not on the femur, tibia or patella");
-  };
-  std::vector<const XMLElement*> ligament_elements;
-  FindAll(r.model(), "Blankevoort1991Ligament", ligament_elements);
-  auto bundles = [&](const std::string& prefix, const std::string& proximal_body,
-                     const std::string& distal_body) {
+  // The ligament bundles named prefix<number>, each with one end on each body.
+  Bundles ReadBundles(const std::vector<const XMLElement*>& ligaments, const std::string& prefix,
+                      const std::string& proximal_body, const std::string& distal_body) const {
     Bundles b;
-    for (const XMLElement* e : ligament_elements) {
+    for (const XMLElement* e : ligaments) {
       if (!HasBundlePrefix(e->Attribute("name"), prefix)) continue;
-      const std::vector<PathEnd> points = PathPoints(r, e);
+      const std::vector<PathEnd> points = PathPoints(r_, e);
       const PathEnd& first = points.front();
       const PathEnd& last = points.back();
-      const PathEnd* prox = first.body == proximal_body ? &first
-                            : last.body == proximal_body ? &last
-                                                         : nullptr;
-      const PathEnd* dist = first.body == distal_body ? &first
-                            : last.body == distal_body ? &last
-                                                       : nullptr;
+      const PathEnd* prox = first.body == proximal_body ? &first : last.body == proximal_body ? &last : nullptr;
+      const PathEnd* dist = first.body == distal_body ? &first : last.body == distal_body ? &last : nullptr;
       if (!prox || !dist || prox == dist) {
-        throw InputError(r.source(), Where(e),
-                         "ends are not on '" + proximal_body + "' and '" + distal_body + "'");
+        throw InputError(r_.source(), Where(e), "ends are not on '" + proximal_body + "' and '" + distal_body + "'");
       }
-      b.proximal_G.push_back(to_G(*prox));
-      b.distal_G.push_back(to_G(*dist));
-      b.slack.push_back(r.Number(e, "slack_length"));
+      b.proximal_G.push_back(ToG(*prox));
+      b.distal_G.push_back(ToG(*dist));
+      b.slack.push_back(r_.Number(e, "slack_length"));
     }
     if (b.proximal_G.size() < 2) {
-      throw InputError(r.source(), "Blankevoort1991Ligament " + prefix + "*",
+      throw InputError(r_.source(), "Blankevoort1991Ligament " + prefix + "*",
                        "fewer than 2 bundles named " + prefix + "<number> in the model");
     }
     return b;
-  };
-  auto summarise = [](const std::string& name, const Bundles& b) {
+  }
+
+  static LigamentSummary Summarise(const std::string& name, const Bundles& b) {
     LigamentSummary s;
     s.name = name;
     s.bundle_count = int(b.proximal_G.size());
@@ -912,70 +917,100 @@ ImplantDescription ImportOpenSimImplant(const OpenSimImportOptions& options,
     s.mean_bundle_length = length / double(b.proximal_G.size());
     s.mean_slack_length = slack / double(b.proximal_G.size());
     return s;
-  };
-  const Bundles mcl = bundles(options.mcl_prefix, options.femur_body, options.tibia_body);
-  const Bundles lcl = bundles(options.lcl_prefix, options.femur_body, options.tibia_body);
-  const Bundles pt = bundles(options.patellar_tendon_prefix, options.patella_body,
-                             options.tibia_body);
-  lm.femoral_epicondyle_medial_G = Mean(mcl.proximal_G);
-  lm.tibial_mcl_attachment_G = Mean(mcl.distal_G);
-  lm.femoral_epicondyle_lateral_G = Mean(lcl.proximal_G);
-  lm.tibial_lcl_attachment_G = Mean(lcl.distal_G);
-  lm.patella_distal_pole = SplitMediolateral(pt.proximal_G);
-  lm.tibial_tuberosity = SplitMediolateral(pt.distal_G);
+  }
 
-  // Quadriceps: the vasti. Proximal patellar pole = the patellar insertion (first
+  // Quadriceps: a vastus. Proximal patellar pole = the patellar insertion (first
   // patella path point); origin = the last femur-fixed path point before it (the
   // femoral via point that sets the line of pull in extension).
-  auto vastus = [&](const std::string& muscle, Vector3* origin_G, Vector3* insertion_G) {
-    const XMLElement* e = r.Require(r.model(), nullptr, muscle, "muscle");
-    const std::vector<PathEnd> points = PathPoints(r, e);
+  void ReadVastus(const std::string& muscle, Vector3* origin_G, Vector3* insertion_G) const {
+    const XMLElement* e = r_.Require(r_.model(), nullptr, muscle, "muscle");
+    const std::vector<PathEnd> points = PathPoints(r_, e);
     std::size_t k = 0;
-    while (k < points.size() && points[k].body != options.patella_body) ++k;
-    if (k == points.size() || k == 0 || points[k - 1].body != options.femur_body) {
-      throw InputError(r.source(), Where(e),
-                       "expected femoral path points followed by a patellar insertion");
+    while (k < points.size() && points[k].body != options_.patella_body) ++k;
+    if (k == points.size() || k == 0 || points[k - 1].body != options_.femur_body) {
+      throw InputError(r_.source(), Where(e), "expected femoral path points followed by a patellar insertion");
     }
-    *origin_G = to_G(points[k - 1]);
-    *insertion_G = to_G(points[k]);
-  };
-  vastus(options.quadriceps_medial_muscle, &lm.quadriceps_origin.medial_G,
-         &lm.patella_proximal_pole.medial_G);
-  vastus(options.quadriceps_lateral_muscle, &lm.quadriceps_origin.lateral_G,
-         &lm.patella_proximal_pole.lateral_G);
+    *origin_G = ToG(points[k - 1]);
+    *insertion_G = ToG(points[k]);
+  }
 
-  // Patella centre: the patella body origin (the button frame's translation in the
-  // patella body is read from the model; 0 for GC6), so P coincides with OpenSim's
-  // patella frame and pf_r kinematics compare directly.
-  lm.patella_centre_G = X_G_patella.translation();
+  // 7. Landmarks: the collaterals', the patellar tendon's and the vasti's ends.
+  void ReadSoftTissueLandmarks(ImplantLandmarks* lm) {
+    std::vector<const XMLElement*> ligaments;
+    FindAll(r_.model(), "Blankevoort1991Ligament", ligaments);
+    const Bundles mcl = ReadBundles(ligaments, options_.mcl_prefix, options_.femur_body, options_.tibia_body);
+    const Bundles lcl = ReadBundles(ligaments, options_.lcl_prefix, options_.femur_body, options_.tibia_body);
+    const Bundles pt =
+        ReadBundles(ligaments, options_.patellar_tendon_prefix, options_.patella_body, options_.tibia_body);
+    lm->femoral_epicondyle_medial_G = Mean(mcl.proximal_G);
+    lm->tibial_mcl_attachment_G = Mean(mcl.distal_G);
+    lm->femoral_epicondyle_lateral_G = Mean(lcl.proximal_G);
+    lm->tibial_lcl_attachment_G = Mean(lcl.distal_G);
+    lm->patella_distal_pole = SplitMediolateral(pt.proximal_G);
+    lm->tibial_tuberosity = SplitMediolateral(pt.distal_G);
+    ReadVastus(options_.quadriceps_medial_muscle, &lm->quadriceps_origin.medial_G, &lm->patella_proximal_pole.medial_G);
+    ReadVastus(options_.quadriceps_lateral_muscle, &lm->quadriceps_origin.lateral_G,
+               &lm->patella_proximal_pole.lateral_G);
+    // Patella centre: the patella body origin (the button frame's translation in the
+    // patella body is read from the model; 0 for GC6), so P coincides with OpenSim's
+    // patella frame and pf_r kinematics compare directly.
+    lm->patella_centre_G = X_G_patella_.translation();
+    rep_.ligaments = {Summarise(options_.mcl_prefix, mcl), Summarise(options_.lcl_prefix, lcl),
+                      Summarise(options_.patellar_tendon_prefix, pt)};
+  }
 
   // 8. Centre of rotation C: mean of the medial and lateral condyle circle centres.
-  const TriangleMesh& femur = implant.femoral_component.contact_surface_G;
-  const CondyleCircleFit medial =
-      FitCondyleCircle(femur, false, options.condyle_fit_arc, options.condyle_slab_half_width);
-  const CondyleCircleFit lateral =
-      FitCondyleCircle(femur, true, options.condyle_fit_arc, options.condyle_slab_half_width);
-  lm.p_GC = 0.5 * (medial.centre_G + lateral.centre_G);
-
-  rep.osim_path = options.osim_path;
-  rep.mesh_dir = mesh_dir;
-  rep.X_G_femoral_component = X_G_fimp;
-  rep.X_G_tibial_insert = X_G_timp;
-  rep.X_G_patellar_button = X_G_pimp;
-  rep.X_G_tibia_body = X_G_tibia;
-  rep.knee_coordinates.clear();
-  for (const auto& [name, value] : knee_defaults) rep.knee_coordinates.emplace_back(name, knee_q[name]);
-  rep.patellofemoral_coordinates.clear();
-  for (const auto& [name, value] : pf_defaults) {
-    rep.patellofemoral_coordinates.emplace_back(name, pf_q[name]);
+  void FitCentreOfRotation(ImplantDescription& implant) {
+    const TriangleMesh& femur = implant.femoral_component.contact_surface_G;
+    rep_.medial_condyle = FitCondyleCircle(femur, false, options_.condyle_fit_arc, options_.condyle_slab_half_width);
+    rep_.lateral_condyle = FitCondyleCircle(femur, true, options_.condyle_fit_arc, options_.condyle_slab_half_width);
+    implant.landmarks.p_GC = 0.5 * (rep_.medial_condyle.centre_G + rep_.lateral_condyle.centre_G);
   }
-  rep.femur_seated = options.seat_femur_on_insert;
-  rep.patella_seated = options.seat_patella_on_femur;
-  rep.medial_condyle = medial;
-  rep.lateral_condyle = lateral;
-  rep.ligaments = {summarise(options.mcl_prefix, mcl), summarise(options.lcl_prefix, lcl),
-                   summarise(options.patellar_tendon_prefix, pt)};
-  return implant;
+
+  void FillReport() {
+    rep_.osim_path = options_.osim_path;
+    rep_.mesh_dir = mesh_dir_;
+    rep_.X_G_femoral_component = X_G_fimp_;
+    rep_.X_G_tibial_insert = X_G_timp_;
+    rep_.X_G_patellar_button = X_G_pimp_;
+    rep_.X_G_tibia_body = X_G_tibia_;
+    rep_.knee_coordinates_model = knee_defaults_;
+    rep_.knee_coordinates.clear();
+    for (const auto& [name, value] : knee_defaults_) rep_.knee_coordinates.emplace_back(name, knee_q_[name]);
+    rep_.patellofemoral_coordinates_model = pf_defaults_;
+    rep_.patellofemoral_coordinates.clear();
+    for (const auto& [name, value] : pf_defaults_) rep_.patellofemoral_coordinates.emplace_back(name, pf_q_[name]);
+    rep_.femur_seated = options_.seat_femur_on_insert;
+    rep_.patella_seated = options_.seat_patella_on_femur;
+  }
+
+  const OpenSimImportOptions& options_;
+  const ModelReader r_;
+  const std::filesystem::path mesh_dir_;
+  OpenSimImportReport local_report_;
+  OpenSimImportReport& rep_;
+  // Implant frames in their bodies.
+  RigidTransform X_femur_fimp_, X_tibia_timp_, X_patella_pimp_;
+  // G: the tibia, the insert, and the insert patch's dwell points before O moved.
+  RigidTransform X_G_tibia_, X_G_timp_;
+  TriangleMesh insert_patch_;
+  Vector3 dwell_medial0_, dwell_lateral0_, p_G0_O_;
+  // Tibio-femoral pose.
+  std::vector<std::pair<std::string, double>> knee_defaults_;
+  CoordinateValues knee_q_;
+  TriangleMesh femur_patch_F_, femur_patch_;
+  RigidTransform X_G_femur_, X_G_fimp_;
+  // Patello-femoral pose.
+  std::vector<std::pair<std::string, double>> pf_defaults_;
+  CoordinateValues pf_q_;
+  TriangleMesh dome_F_;
+  RigidTransform X_G_patella_, X_G_pimp_;
+};
+
+}  // namespace
+
+ImplantDescription ImportOpenSimImplant(const OpenSimImportOptions& options, OpenSimImportReport* report) {
+  return OpenSimImport(options, report).Run();
 }
 
 OpenSimImportOptions Gc6DmImportOptions(const std::filesystem::path& gc6_dir) {
