@@ -12,6 +12,7 @@ add_executable(kneesim_cli
   run_command.cc
   run_options.cc
   option_checks.cc
+  sensitivity_command.cc
   sweep_command.cc
   study_command.cc
   parameters_command.cc

@@ -3,6 +3,9 @@
 // subcommand on `app`; its callback throws on error, and main() maps exceptions to
 // exit codes (see kExitCode... in main.cc).
 
+#include <string>
+#include <vector>
+
 #include <CLI/CLI.hpp>
 
 namespace kneesim::app {
@@ -28,6 +31,11 @@ struct CommandExit {
 void AddRunCommand(CLI::App& app);
 /// `kneesim sweep`: parameter sweeps and their merge (apps/sweep_command.cc).
 void AddSweepCommand(CLI::App& app);
+struct RunOptions;
+/// `kneesim sweep --cases CASES_CSV --slurm-array TASKS` with `run`'s options and the
+/// sbatch options: writes RUN.out/slurm/ (apps/sweep_command.cc).
+void WriteSweepSlurmArray(const RunOptions& run, const std::string& cases_csv, int tasks,
+                          const std::vector<std::string>& sbatch_options);
 /// `kneesim parameters`: all model parameters as a configuration file.
 void AddParametersCommand(CLI::App& app);
 /// `kneesim mesh-info FILE [--unit mm|m]`: mesh statistics and problems.
@@ -52,6 +60,21 @@ void PlotFolder(const std::string& dir);
 /// interpreter: `python`, else $KNEESIM_PYTHON, python3, /usr/bin/python3); throws
 /// CommandExit with 7 when no Python with matplotlib is found, 3 or 5 when it fails.
 void RunPlotScript(const std::string& script, const std::string& dir, const std::string& python);
+/// A script under plot/ and how to run it (RunPythonScript).
+struct PythonScript {
+  std::string script;                  ///< file name under DataDir()/plot
+  std::vector<std::string> arguments;  ///< after the script's path
+  std::string python;                  ///< --python, or "" for the default choice
+  std::string modules;                 ///< what it needs, for the error: "SALib, numpy and matplotlib"
+  std::string install_hint;            ///< how to get them: "run bash tools/setup.sh"
+};
+/// Runs a plot/ script with the first interpreter that has its modules (--python, else
+/// $KNEESIM_PYTHON, else tools/setup.sh's DataDir()/.venv, python3, /usr/bin/python3);
+/// the script exits 3 when a module is missing, 2 for bad input it named. Throws
+/// CommandExit with 7 when no interpreter has the modules, 3 or 5 when it fails.
+void RunPythonScript(const PythonScript& run);
+/// `kneesim sensitivity`: Morris screening and Sobol' indices over a sweep (apps/sensitivity_command.cc).
+void AddSensitivityCommand(CLI::App& app);
 /// `kneesim study FILE.toml --out DIR`: a paired study over a cohort (apps/study_command.cc).
 void AddStudyCommand(CLI::App& app);
 /// `kneesim export RESULTS_DIR`: a results folder as OpenSim files (apps/export_command.cc).

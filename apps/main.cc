@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(KNEESIM_VERSION));
   AddRunCommand(app);
   AddSweepCommand(app);
+  AddSensitivityCommand(app);
   AddStudyCommand(app);
   AddParametersCommand(app);
   AddMeshInfoCommand(app);

@@ -3,9 +3,9 @@
 //
 // The drawing is done by plot/kneesim_plot.py (matplotlib, numpy) under DataDir(),
 // started as `PYTHON SCRIPT DIR` with fork/exec, no shell, so any path works. PYTHON is
-// --python, else $KNEESIM_PYTHON, else `python3` on PATH and then /usr/bin/python3 (the
-// Debian interpreter that python3-matplotlib installs into, when PATH finds another one
-// without matplotlib). Exit codes: 0 written; 3 bad input (a missing folder or file,
+// --python, else $KNEESIM_PYTHON, else tools/setup.sh's DataDir()/.venv when it exists,
+// else `python3` on PATH and then /usr/bin/python3 (the Debian interpreter that
+// python3-matplotlib installs into, when PATH finds another one without matplotlib). Exit codes: 0 written; 3 bad input (a missing folder or file,
 // named); 7 python3 or matplotlib missing; 5 the script failed otherwise.
 
 #include <fcntl.h>
@@ -110,31 +110,38 @@ void CheckResultsFolder(const fs::path& dir) {
 std::vector<std::string> PythonCandidates(const std::string& python) {
   if (!python.empty()) return {python};
   if (const char* env = std::getenv("KNEESIM_PYTHON"); env && *env) return {env};
-  return {"python3", "/usr/bin/python3"};
+  std::vector<std::string> candidates;
+  // tools/setup.sh's environment (Debian's packages plus SALib from PyPI), when there.
+  const fs::path venv = DataDir() / ".venv" / "bin" / "python3";
+  if (fs::exists(venv)) candidates.push_back(venv.string());
+  candidates.push_back("python3");
+  candidates.push_back("/usr/bin/python3");
+  return candidates;
 }
 
-// Runs plot/SCRIPT DIR with the first interpreter that has matplotlib (see the top).
-void RunScript(const std::string& script_name, const fs::path& dir, const std::string& python) {
-  const fs::path script = DataDir() / "plot" / script_name;
+}  // namespace
+
+// Runs plot/SCRIPT ARGS... with the first interpreter that has the modules (see the top).
+void RunPythonScript(const PythonScript& run) {
+  const fs::path script = DataDir() / "plot" / run.script;
   if (!fs::is_regular_file(script))
     throw InputError(script.string(), "",
-                     "the plotting script is missing: set KNEESIM_DATA_DIR to the folder that holds plot/ "
+                     "the script is missing: set KNEESIM_DATA_DIR to the folder that holds plot/ "
                      "(the source tree, or PREFIX/share/kneesim when installed)");
 
   std::string tried;
   bool module_missing = false;
-  for (const std::string& interpreter : PythonCandidates(python)) {
-    const ChildOutcome c = RunProgram({interpreter, script.string(), dir.string()});
+  for (const std::string& interpreter : PythonCandidates(run.python)) {
+    std::vector<std::string> command = {interpreter, script.string()};
+    command.insert(command.end(), run.arguments.begin(), run.arguments.end());
+    const ChildOutcome c = RunProgram(command);
     tried += (tried.empty() ? "" : ", ") + interpreter;
     if (c.exec_errno != 0) continue;  // not installed: try the next interpreter
     if (c.exit_code == kScriptMissingModule) {
       module_missing = true;  // the script said which module; try the next interpreter
       continue;
     }
-    if (c.exit_code == 0) {
-      std::cout << "report: " << (dir / "report.md").string() << "\n";
-      return;
-    }
+    if (c.exit_code == 0) return;
     if (c.exit_code == kScriptBadInput) throw CommandExit{kExitInput};  // the script named the file
     std::cerr << "kneesim: error: " << interpreter << " " << script.string() << " failed ("
               << (c.signal ? "signal " + std::to_string(c.signal) : "exit code " + std::to_string(c.exit_code))
@@ -142,14 +149,21 @@ void RunScript(const std::string& script_name, const fs::path& dir, const std::s
     throw CommandExit{kExitInternal};
   }
   if (module_missing)
-    std::cerr << "kneesim: error: no Python with matplotlib and numpy (tried " << tried
-              << "): install python3-matplotlib and python3-numpy, or name an interpreter with --python or "
-                 "$KNEESIM_PYTHON\n";
+    std::cerr << "kneesim: error: no Python with " << run.modules << " (tried " << tried << "): " << run.install_hint
+              << ", or name an interpreter with --python or $KNEESIM_PYTHON\n";
   else
-    std::cerr << "kneesim: error: cannot start Python (tried " << tried
-              << "): install python3, python3-matplotlib and python3-numpy, or name an interpreter with "
-                 "--python or $KNEESIM_PYTHON\n";
+    std::cerr << "kneesim: error: cannot start Python (tried " << tried << "): install python3 and "
+              << run.modules << ", or name an interpreter with --python or $KNEESIM_PYTHON\n";
   throw CommandExit{kExitMissingTool};
+}
+
+namespace {
+
+// Runs plot/SCRIPT DIR and names the report it wrote.
+void RunScript(const std::string& script_name, const fs::path& dir, const std::string& python) {
+  RunPythonScript({script_name, {dir.string()}, python, "matplotlib and numpy",
+                   "install python3-matplotlib and python3-numpy"});
+  std::cout << "report: " << (dir / "report.md").string() << "\n";
 }
 
 void Plot(const PlotOptions& o) {

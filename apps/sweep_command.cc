@@ -185,6 +185,15 @@ void MergeShards(const SweepOptions& o) {
 
 }  // namespace
 
+void WriteSweepSlurmArray(const RunOptions& run, const std::string& cases_csv, int tasks,
+                          const std::vector<std::string>& sbatch_options) {
+  SweepOptions o;
+  o.cases = cases_csv;
+  o.slurm_array = tasks;
+  o.slurm_options = sbatch_options;
+  WriteSlurmArray(run, o);
+}
+
 void AddSweepCommand(CLI::App& app) {
   auto run = std::make_shared<RunOptions>();
   auto options = std::make_shared<SweepOptions>();

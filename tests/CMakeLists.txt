@@ -139,6 +139,18 @@ set_tests_properties(plot.python PROPERTIES FIXTURES_REQUIRED "plot_run;plot_fig
   ENVIRONMENT "KNEESIM_PLOT_RUN_DIR=${KNEESIM_PLOT_RUN_DIR};KNEESIM_CLI=$<TARGET_FILE:kneesim_cli>"
   FAIL_REGULAR_EXPRESSION "skipped" TIMEOUT 900)
 
+# `kneesim sensitivity` (apps/sensitivity_command.cc, plot/kneesim_sensitivity.py)
+# needs SALib, which tools/setup.sh installs into the source tree's .venv.
+set(KNEESIM_SALIB_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python3")
+if(NOT EXISTS "${KNEESIM_SALIB_PYTHON}")
+  message(WARNING "No ${KNEESIM_SALIB_PYTHON}: the sensitivity tests will fail (run bash tools/setup.sh)")
+  set(KNEESIM_SALIB_PYTHON ${KNEESIM_PLOT_PYTHON})
+endif()
+add_test(NAME plot.sensitivity COMMAND ${KNEESIM_SALIB_PYTHON} "${PROJECT_SOURCE_DIR}/plot/test_kneesim_sensitivity.py" -v)
+set_tests_properties(plot.sensitivity PROPERTIES
+  ENVIRONMENT "KNEESIM_CLI=$<TARGET_FILE:kneesim_cli>;KNEESIM_TEST_LOADS=${PROJECT_SOURCE_DIR}/loads/knee_bend.csv"
+  FAIL_REGULAR_EXPRESSION "skipped" TIMEOUT 900)
+
 # The finite-element reference's tests that run CalculiX (docs/fe-reference.md): an
 # executable of their own whose main exits 77 when ccx is not on PATH, which CTest
 # then reports as skipped. Label `fe`; each takes minutes on one core (ctest -L fe,

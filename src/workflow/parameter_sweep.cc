@@ -316,20 +316,48 @@ std::vector<SweepCaseResult> RunSweep(const SweepRequest& request) {
   return results;
 }
 
+namespace {
+
+// Peaks of summary.json, in the columns the issue names first; each has its value
+// and the flexion it occurs at.
+const std::pair<const char*, const char*> kSummaryPeaks[] = {
+    {"peak_patella_flexion_deg", "down_patella_flexion_deg"}, {"peak_patella_spin_deg", "down_patella_spin_deg"},
+    {"peak_patella_tilt_deg", "down_patella_tilt_deg"},       {"peak_patella_shift_mm", "down_patella_shift_mm"},
+    {"peak_pf_force_N", "pf_force_N"},                        {"peak_femoral_ap_mm", "femoral_ap_mm"},
+    {"peak_tibial_rotation_deg", "tibial_rotation_deg"},      {"peak_total_tibial_force_N", "total_tibial_force_N"}};
+// Peaks with their value only, after the medial share: contact pressures and the
+// permanent set (elastoplastic law).
+const std::pair<const char*, const char*> kSummaryContactPeaks[] = {
+    {"peak_tibial_pressure_MPa", "tibial_peak_pressure_MPa"},
+    {"peak_pf_pressure_MPa", "pf_peak_pressure_MPa"},
+    {"peak_insert_permanent_set_mm", "insert_permanent_set_mm"},
+    {"peak_button_permanent_set_mm", "button_permanent_set_mm"}};
+const char* const kMomentAxes[] = {"x", "y", "z"};
+
+}  // namespace
+
+std::vector<std::string> ListSweepSummaryOutputs() {
+  std::vector<std::string> columns;
+  for (const auto& [column, name] : kSummaryPeaks) {
+    columns.push_back(column);
+    columns.push_back(std::string(column) + "_at_flexion_deg");
+  }
+  columns.push_back("medial_share_at_peak_total_force");
+  for (const auto& [column, name] : kSummaryContactPeaks) columns.push_back(column);
+  columns.push_back("max_mismatch_N");
+  columns.push_back("mean_newton_iterations");
+  for (const char* axis : kMomentAxes) columns.push_back(std::string("moment_rmse_") + axis + "_Nm");
+  return columns;
+}
+
 void WriteSweepSummary(const std::filesystem::path& path, const std::vector<std::string>& keys,
                        const std::vector<SweepCaseResult>& results) {
-  // Peaks of summary.json, in the columns the issue names first.
-  static const std::pair<const char*, const char*> kPeaks[] = {
-      {"peak_patella_flexion_deg", "down_patella_flexion_deg"}, {"peak_patella_spin_deg", "down_patella_spin_deg"},
-      {"peak_patella_tilt_deg", "down_patella_tilt_deg"},       {"peak_patella_shift_mm", "down_patella_shift_mm"},
-      {"peak_pf_force_N", "pf_force_N"},                        {"peak_femoral_ap_mm", "femoral_ap_mm"},
-      {"peak_tibial_rotation_deg", "tibial_rotation_deg"},      {"peak_total_tibial_force_N", "total_tibial_force_N"}};
   std::ostringstream out;
   out << "case,key";
   for (const std::string& key : keys) out << "," << key;
   out << ",status,wall_time_s";
-  for (const auto& [column, name] : kPeaks) out << "," << column << "," << column << "_at_flexion_deg";
-  out << ",medial_share_at_peak_total_force,samples_solved,error\n";
+  for (const std::string& column : ListSweepSummaryOutputs()) out << "," << column;
+  out << ",samples_solved,error\n";
   out << std::setprecision(10);
   for (const SweepCaseResult& r : results) {
     out << r.index << "," << r.key;
@@ -341,9 +369,9 @@ void WriteSweepSummary(const std::filesystem::path& path, const std::vector<std:
     }
     out << "," << r.status << "," << r.wall_time_s;
     const bool have = r.summary.is_object() && r.summary.contains("results");
-    const nlohmann::json peaks = have ? r.summary["results"].value("peaks", nlohmann::json::object())
-                                      : nlohmann::json::object();
-    for (const auto& [column, name] : kPeaks) {
+    const nlohmann::json results_json = have ? r.summary["results"] : nlohmann::json::object();
+    const nlohmann::json peaks = results_json.value("peaks", nlohmann::json::object());
+    for (const auto& [column, name] : kSummaryPeaks) {
       if (peaks.contains(name) && peaks[name].is_object())
         out << "," << peaks[name].value("value", 0.0) << "," << peaks[name].value("flexion_deg", 0.0);
       else
@@ -353,7 +381,25 @@ void WriteSweepSummary(const std::filesystem::path& path, const std::vector<std:
       out << "," << peaks["medial_share_at_peak_total_force"].get<double>();
     else
       out << ",";
-    out << "," << (have ? r.summary["results"].value("samples_solved", 0) : 0) << "," << CsvField(r.error) << "\n";
+    for (const auto& [column, name] : kSummaryContactPeaks) {
+      if (peaks.contains(name) && peaks[name].is_object())
+        out << "," << peaks[name].value("value", 0.0);
+      else
+        out << ",";
+    }
+    const nlohmann::json mismatch = results_json.value("mismatch", nlohmann::json::object());
+    if (mismatch.contains("max_N")) out << "," << mismatch["max_N"].get<double>(); else out << ",";
+    if (results_json.contains("mean_newton_iterations"))
+      out << "," << results_json["mean_newton_iterations"].get<double>();
+    else
+      out << ",";
+    // Empty unless the load series carried measured moments.
+    const nlohmann::json moments = results_json.value("measured_moments", nlohmann::json::object());
+    for (const char* axis : kMomentAxes) {
+      const std::string name = std::string("M_") + axis;
+      if (moments.contains(name)) out << "," << moments[name].value("rmse_Nm", 0.0); else out << ",";
+    }
+    out << "," << results_json.value("samples_solved", 0) << "," << CsvField(r.error) << "\n";
   }
   WriteFileAtomically(path, out.str());
 }

@@ -1,5 +1,6 @@
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -167,6 +168,74 @@ TEST_CASE("A sweep writes only into a new, empty or kneesim sweep folder, never 
   request.force_output = false;
   CHECK(RunSweep(request).at(0).status == "complete");
   CHECK_THROWS_WITH(ClaimSweepFolder("/", true), Catch::StartsWith("--out: /: is the filesystem root"));
+}
+
+}  // namespace kneesim
+
+namespace kneesim {
+namespace {
+
+// One summary.csv row as column -> text.
+std::vector<std::map<std::string, std::string>> ReadSummaryRows(const std::filesystem::path& path) {
+  std::istringstream in(test::ReadFileBytes(path));
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream l(line);
+    while (std::getline(l, cell, ',')) cells.push_back(cell);
+    if (line.back() == ',') cells.push_back("");
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("summary.csv's result columns are each case's summary.json, moment RMSEs included when measured",
+          "[workflow][sweep]") {
+  const auto base = test::ProcessTempDir("kneesim-sweep-columns-");
+  const std::filesystem::path root(KNEESIM_SOURCE_DIR);
+  SweepRequest request;
+  request.base.implant = ReadImplantDescription(root / "meshes" / "kneesim-uc-size4" / "implant.toml");
+  // The moment fixture's loads carry Mx, My, Mz.
+  request.base.loads = ReadLoadSeries(root / "tests" / "data" / "knee_bend_100_kneesim_moments.csv", LoadReadOptions{});
+  request.base.loads.samples.resize(12);
+  request.base.activity = "knee-bend";
+  request.output_dir = base / "sweep";
+  request.cases = MakeGridCases({ParseSweepAxis("patellar_tendon.stiffness_N_per_mm=300,1000", "t")});
+  const auto results = RunSweep(request);
+  const auto rows = ReadSummaryRows(base / "sweep" / "summary.csv");
+  REQUIRE(rows.size() == 2);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    REQUIRE(results[i].status == "complete");
+    const nlohmann::json& r = results[i].summary["results"];
+    const auto& row = rows[i];
+    for (const std::string& column : ListSweepSummaryOutputs()) CHECK(row.count(column) == 1);
+    CHECK(std::stod(row.at("peak_pf_pressure_MPa")) == Approx(r["peaks"]["pf_peak_pressure_MPa"]["value"].get<double>()).epsilon(1e-9));
+    CHECK(std::stod(row.at("peak_tibial_pressure_MPa")) == Approx(r["peaks"]["tibial_peak_pressure_MPa"]["value"].get<double>()).epsilon(1e-9));
+    CHECK(std::stod(row.at("max_mismatch_N")) == Approx(r["mismatch"]["max_N"].get<double>()).epsilon(1e-9));
+    CHECK(std::stod(row.at("mean_newton_iterations")) == Approx(r["mean_newton_iterations"].get<double>()).epsilon(1e-9));
+    REQUIRE(r.contains("measured_moments"));
+    for (const char* axis : {"x", "y", "z"}) {
+      const double rmse = r["measured_moments"][std::string("M_") + axis]["rmse_Nm"].get<double>();
+      CHECK(std::stod(row.at(std::string("moment_rmse_") + axis + "_Nm")) == Approx(rmse).epsilon(1e-9));
+    }
+  }
+  // Loads without measured moments: those columns stay empty.
+  request.base.loads = ReadLoadSeries(root / "loads" / "knee_bend.csv", LoadReadOptions{});
+  request.base.loads.samples.resize(12);
+  request.output_dir = base / "no-moments";
+  RunSweep(request);
+  for (const auto& row : ReadSummaryRows(base / "no-moments" / "summary.csv")) CHECK(row.at("moment_rmse_x_Nm").empty());
 }
 
 }  // namespace kneesim

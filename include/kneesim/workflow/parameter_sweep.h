@@ -99,6 +99,10 @@ std::string CalcSweepCaseKey(const RunRequest& base, const SweepCase& sweep_case
 /// sweep folder (marker .kneesim-sweep) and !force_output, or is the filesystem root.
 std::vector<SweepCaseResult> RunSweep(const SweepRequest& request);
 
+/// The result columns of a sweep's summary.csv after its keys, status and wall time,
+/// in order (docs/usage.md, "Sweeps"): the outputs `kneesim sensitivity` can analyse.
+std::vector<std::string> ListSweepSummaryOutputs();
+
 /// summary.csv: case, key, the swept keys, status, wall_time_s, the peaks of
 /// summary.json (the down-movement patellar peaks, the PF force, ...), error.
 void WriteSweepSummary(const std::filesystem::path& path, const std::vector<std::string>& keys,
