@@ -21,6 +21,7 @@ add_executable(kneesim_cli
   implant_command.cc
   implant_info_command.cc
   patella_info_command.cc
+  native_patella_report.cc
   convert_command.cc
   plot_command.cc
   export_command.cc

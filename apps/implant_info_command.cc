@@ -5,7 +5,9 @@
 //   kneesim implant-info --gc6 [DIR]   the Grand Challenge 6 "DM" implant placed from
 //                                      DIR/DM.osim (default ../shared/implants/gc6-dm)
 // Exit code 6 (kExitProblemsFound) when a placement check fails or a mesh has a
-// problem mesh-info would report.
+// problem mesh-info would report. With --set/--config choosing a native patella
+// (patella.kind native or native-resurfaced, or patella.native.mesh), also that
+// patella: its facet angles as `kneesim patella-info` prints them, and where it sits.
 
 #include <algorithm>
 #include <cmath>
@@ -21,7 +23,10 @@
 #include "kneesim/common/error.h"
 #include "kneesim/geometry/mesh_validation.h"
 #include "kneesim/implant/implant_placement_check.h"
+#include "kneesim/config/configuration.h"
 #include "kneesim/implant/opensim_implant_import.h"
+#include "kneesim/implant/patellar_resurfacing.h"
+#include "native_patella_report.h"
 
 namespace kneesim::app {
 namespace {
@@ -86,6 +91,30 @@ std::vector<std::string> PrintParts(const ImplantDescription& implant) {
   return problems;
 }
 
+// The native patella the parameters choose, if any: what patella-info prints of it,
+// and where it is seated on this implant (the placement checks below are the
+// implant's own, with its button).
+void PrintNativePatellaSection(const ImplantDescription& implant, const KneeParameters& parameters) {
+  const PatellaParameters& p = parameters.patella;
+  if (p.kind == PatellaKind::kResurfaced && p.native.mesh_path.empty()) return;
+  std::printf("\n");
+  std::fflush(stdout);
+  PrintNativePatella(p.native);
+  std::cout.flush();
+  const ImplantDescription native = MakeNativePatellaImplant(implant, p.native);
+  std::printf("seated on the trochlea at full extension (G):\n");
+  std::printf("  %-30s %s\n", "patella centre", Mm(native.landmarks.patella_centre_G).c_str());
+  PrintPair("patella distal pole (PT)", native.landmarks.patella_distal_pole);
+  PrintPair("patella proximal pole (vasti)", native.landmarks.patella_proximal_pole);
+  if (p.kind == PatellaKind::kNativeResurfaced) {
+    const PatellarResurfacing r = ResurfaceNativePatella(implant, p.native, p.button_ml_offset, p.button_pd_offset);
+    std::printf("resurfaced (patella.kind = native-resurfaced): button %s thick, cut at y = %s, cut centroid %s, "
+                "button axis %s\n",
+                Mm(r.button_thickness).c_str(), Mm(r.cut_y).c_str(), Mm(r.cut_centroid_G).c_str(),
+                Mm(r.button_axis_point_G).c_str());
+  }
+}
+
 // The placement figures and checks, PASS or PROBLEM each; throws CommandExit{6} when a
 // check or a mesh fails.
 void PrintChecks(const ImplantDescription& implant) {
@@ -109,7 +138,7 @@ void PrintChecks(const ImplantDescription& implant) {
   if (failed > 0) throw CommandExit{kExitProblemsFound};
 }
 
-void ShowGc6(const std::filesystem::path& dir) {
+void ShowGc6(const std::filesystem::path& dir, const KneeParameters& parameters) {
   OpenSimImportReport report;
   const ImplantDescription implant = LoadGc6DmImplant(dir, &report);
   const ImplantLandmarks& lm = implant.landmarks;
@@ -172,11 +201,12 @@ void ShowGc6(const std::filesystem::path& dir) {
                 Mm(s.mean_bundle_length).c_str(), Mm(s.mean_slack_length).c_str());
   }
 
+  PrintNativePatellaSection(implant, parameters);
   PrintChecks(implant);
 }
 
 // Any description: parts, landmarks, placement checks.
-void ShowDescription(const std::string& name) {
+void ShowDescription(const std::string& name, const KneeParameters& parameters) {
   std::vector<InputFile> inputs;
   const ImplantDescription implant = ResolveImplant(name, &inputs);
   const ImplantLandmarks& lm = implant.landmarks;
@@ -188,6 +218,7 @@ void ShowDescription(const std::string& name) {
   std::printf("  %-30s %s\n", "dwell point lateral", Mm(lm.dwell_point_lateral_G).c_str());
   std::printf("  %-30s %s\n", "centre of rotation C", Mm(lm.p_GC).c_str());
   std::printf("  %-30s %s\n", "patella centre", Mm(lm.patella_centre_G).c_str());
+  PrintNativePatellaSection(implant, parameters);
   PrintChecks(implant);
 }
 
@@ -209,20 +240,29 @@ void AddImplantInfoCommand(CLI::App& app) {
                               "(default: " KNEESIM_DEFAULT_SHARED_DIR "/implants/gc6-dm)")
                   ->expected(0, 1)
                   ->type_name("DIR");
-  sub->callback([gc6, gc6_dir, description] {
+  auto config = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
+  sub->add_option("--config", *config, "a model configuration (TOML): with a native patella, it is shown too");
+  sub->add_option("--set", *sets,
+                  "a parameter, KEY=VALUE (repeatable): patella.kind=native or native-resurfaced, or "
+                  "patella.native.mesh=FILE, shows that native patella's facet angles and seat");
+  sub->callback([gc6, gc6_dir, description, config, sets] {
+    KneeParameters parameters;
+    if (!config->empty()) ApplyConfigurationFile(*config, &parameters);
+    for (const std::string& set : *sets) ApplyOverride(set, "--set", &parameters);
     if (gc6->count() > 0 && !description->empty())
       throw InputError("implant-info", "", "give either DESCRIPTION or --gc6 [DIR], not both");
     if (gc6->count() == 0 && description->empty())
       throw InputError("implant-info", "", "nothing to show: give DESCRIPTION (DIR/implant.toml) or --gc6 [DIR]");
     if (gc6->count() == 0) {
-      ShowDescription(*description);
+      ShowDescription(*description, parameters);
       return;
     }
     const std::filesystem::path dir =
         gc6_dir->empty()
             ? std::filesystem::path(KNEESIM_DEFAULT_SHARED_DIR) / "implants" / "gc6-dm"
             : std::filesystem::path(*gc6_dir);
-    ShowGc6(dir);
+    ShowGc6(dir, parameters);
   });
 }
 

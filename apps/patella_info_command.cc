@@ -1,7 +1,7 @@
 // kneesim patella-info: the patellar frame, size and facet angles of a patella mesh
-// (Sauer et al. 2022's four-plane method, docs/patella.md), or of the parametric
-// native patella; with --write-meshes, the native patella and its resurfacing on an
-// implant as STL files.
+// (Sauer et al. 2022's four-plane method, docs/patella.md) with what the model
+// extracts from it as a native patella, or of the parametric native patella; with
+// --write-meshes, the native patella and its resurfacing on an implant as STL files.
 
 #include <filesystem>
 #include <iomanip>
@@ -18,61 +18,22 @@
 #include "kneesim/implant/patellar_facet_angle.h"
 #include "kneesim/implant/patellar_resurfacing.h"
 #include "kneesim/model/knee_parameters.h"
+#include "native_patella_report.h"
 #include "resources.h"
 
 namespace kneesim::app {
 namespace {
 
-constexpr double kMm = units::kMillimetre, kDeg = units::kDegree;
+constexpr double kMm = units::kMillimetre;
 
 struct PatellaInfoOptions {
   std::string file;
   std::string unit = "mm";
-  std::string lateral = "+x", anterior = "+y";
+  std::string lateral = "+x", anterior = "+y", side = "right";
   std::vector<std::string> sets;
   std::string implant = "kneesim-uc-size4";
   std::string write_meshes;
 };
-
-// "+x", "-z", "y": a signed unit axis; `option` names the option in the error.
-Vector3 ParseAxis(const std::string& text, const std::string& option) {
-  std::string t = text;
-  double sign = 1;
-  if (!t.empty() && (t[0] == '+' || t[0] == '-')) {
-    sign = t[0] == '-' ? -1 : 1;
-    t = t.substr(1);
-  }
-  if (t == "x") return sign * Vector3::UnitX();
-  if (t == "y") return sign * Vector3::UnitY();
-  if (t == "z") return sign * Vector3::UnitZ();
-  throw InputError(option, "", "expected an axis +x, -x, +y, -y, +z or -z, got '" + text + "'");
-}
-
-void PrintMeasurement(const FacetAngleMeasurement& m) {
-  std::ostream& out = std::cout;
-  const PatellarFrame& f = m.frame;
-  out << std::fixed << std::setprecision(3);
-  const auto axis = [&](int k) {
-    const Vector3 a = f.R_MN.col(k);
-    return "[" + std::to_string(a.x()).substr(0, 7) + ", " + std::to_string(a.y()).substr(0, 7) + ", " +
-           std::to_string(a.z()).substr(0, 7) + "]";
-  };
-  out << "patellar frame (in the mesh's axes):\n"
-      << "  lateral x_N:   " << axis(0) << "\n"
-      << "  anterior y_N:  " << axis(1) << " (normal of the patellar plane)\n"
-      << "  proximal z_N:  " << axis(2) << "\n"
-      << "  origin:        [" << f.p_MNo.x() / kMm << ", " << f.p_MNo.y() / kMm << ", " << f.p_MNo.z() / kMm
-      << "] mm\n"
-      << "width_mm:        " << f.width / kMm << "\n"
-      << "height_mm:       " << f.height / kMm << "\n"
-      << "thickness_mm:    " << f.thickness / kMm << "\n"
-      << "sections (z_N mm, ridge x_N mm, lateral deg, medial deg):\n";
-  for (const FacetSection& s : m.sections)
-    out << "  " << std::setw(8) << s.z / kMm << " " << std::setw(8) << s.ridge_N.x() / kMm << " " << std::setw(8)
-        << s.lateral_angle / kDeg << " " << std::setw(8) << s.medial_angle / kDeg << "\n";
-  out << "lateral_facet_angle_deg: " << m.lateral_angle / kDeg << "\n"
-      << "medial_facet_angle_deg:  " << m.medial_angle / kDeg << "\n";
-}
 
 void WriteMeshes(const PatellaInfoOptions& o, const KneeParameters& parameters) {
   std::vector<InputFile> inputs;
@@ -107,23 +68,19 @@ void WriteMeshes(const PatellaInfoOptions& o, const KneeParameters& parameters) 
 void RunPatellaInfo(const PatellaInfoOptions& o) {
   KneeParameters parameters;
   for (const std::string& set : o.sets) ApplyOverride(set, "--set", &parameters);
-  const Vector3 lateral = ParseAxis(o.lateral, "--lateral"), anterior = ParseAxis(o.anterior, "--anterior");
+  NativePatellaParameters& p = parameters.patella.native;
+  const Vector3 lateral = ParseSignedAxis(o.lateral, "--lateral", ""), anterior = ParseSignedAxis(o.anterior, "--anterior", "");
+  if (o.side != "right" && o.side != "left") throw InputError("--side", "", "expected right or left, got '" + o.side + "'");
   if (!o.file.empty()) {
-    MeshReadOptions read;
-    read.unit = ParseLengthUnit(o.unit, "--unit", "");
-    const TriangleMesh mesh = ReadMeshFile(o.file, read);
+    // MESH is patella.native.mesh with --unit, --lateral, --anterior and --side.
+    p.mesh_path = o.file;
+    p.mesh_unit = ParseLengthUnit(o.unit, "--unit", "");
+    p.mesh_lateral_M = lateral;
+    p.mesh_anterior_M = anterior;
+    p.mesh_left_knee = o.side == "left";
     std::cout << "file:            " << o.file << "\n";
-    const PatellarFrame frame =
-        FindPatellarFrame(mesh, lateral, anterior, o.file);
-    PrintMeasurement(MeasureFacetAngles(mesh, frame, o.file));
-  } else {
-    const NativePatella native = GenerateNativePatella(parameters.patella.native, 0.0);
-    std::cout << "parametric native patella (patella.native.*; lateral facet "
-              << parameters.patella.native.lateral_facet_angle_deg << " deg, medial "
-              << parameters.patella.native.medial_facet_angle_deg << " deg as set)\n";
-    const PatellarFrame frame = FindPatellarFrame(native.body_N, Vector3::UnitX(), Vector3::UnitY(), "native patella");
-    PrintMeasurement(MeasureFacetAngles(native.body_N, frame, "native patella"));
   }
+  PrintNativePatella(p);
   if (!o.write_meshes.empty()) WriteMeshes(o, parameters);
 }
 
@@ -133,15 +90,19 @@ void AddPatellaInfoCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
       "patella-info",
       "Patellar frame, size and facet angles of a patella mesh (four planes orthogonal to the sagittal plane, "
-      "averaged: Sauer et al. 2022), or with no MESH of the parametric native patella (--set patella.native.*). "
-      "--write-meshes DIR: the native patella, its cut and the resurfaced patella on --implant as STL (mm, knee "
-      "frame). Exit code 3: unreadable mesh or bad option.");
+      "averaged: Sauer et al. 2022), with the ridge, poles and contact patch the model extracts from it (a closed "
+      "native patella; a resected one is refused), or with no MESH of the parametric native patella (--set "
+      "patella.native.*). "
+      "--write-meshes DIR: the native patella (MESH's, or the parametric), its cut and the resurfaced patella on "
+      "--implant as STL (mm, knee frame). Exit code 3: unreadable mesh or bad option.");
   auto o = std::make_shared<PatellaInfoOptions>();
   command->add_option("MESH", o->file, "patella mesh (.stl, .obj, .ply); none: the parametric native patella");
   command->add_option("--unit", o->unit, "length unit of the mesh's coordinates: mm or m")->capture_default_str();
   command->add_option("--lateral", o->lateral, "the mesh's approximate lateral axis (+x, -x, ..., +z)")
       ->capture_default_str();
   command->add_option("--anterior", o->anterior, "the mesh's approximate anterior axis")->capture_default_str();
+  command->add_option("--side", o->side, "the mesh is a right or a left patella (a left one is mirrored)")
+      ->capture_default_str();
   command->add_option("--set", o->sets, "a parameter, KEY=VALUE (patella.native.*, patella.button.*; repeatable)");
   command->add_option("--implant", o->implant, "implant whose button --write-meshes resurfaces with")
       ->capture_default_str();

@@ -22,6 +22,7 @@ add_executable(kneesim_tests
   implant/implant_description_io_test.cc
   implant/parametric_implant_test.cc
   implant/native_patella_test.cc
+  implant/native_patella_mesh_test.cc
   geometry/plane_cut_test.cc
   numerics/implicit_integrator_test.cc
   mechanics/contact_law_test.cc

@@ -3,11 +3,14 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <sstream>
 
 #include "kneesim/common/error.h"
 #include "kneesim/common/units.h"
+#include "kneesim/geometry/mesh_io.h"
+#include "kneesim/implant/native_patella_mesh.h"
 
 namespace kneesim {
 namespace {
@@ -182,6 +185,47 @@ const std::vector<Entry>& Entries() {
                      "Native patella: anterior surface to the ridge's deepest point, cartilage included (default 23, Taleb et al. 2021: 22.8 +- 2.0 mm)."));
     v.push_back(Real("patella.native.resolution_mm", [](KneeParameters& p) { return &p.patella.native.resolution_mm; },
                      1.0, 0.25, false, 5, "Native patella: largest row and column spacing of its mesh."));
+    {
+      // A native patella from a mesh (kneesim/implant/native_patella_mesh.h).
+      Entry e;
+      e.info = {"patella.native.mesh", ParameterType::kText,
+                "Native patella from a closed mesh (STL, OBJ, PLY; a segmentation) instead of the parametric shape, for patella.kind native and native-resurfaced: its path, relative to the working directory, stored absolute; \"\" (default): the parametric shape. Frame, articular surface, ridge, poles and thickness are extracted from it and it is placed as the parametric one (docs/patella.md); the shape keys above are then unused."};
+      e.set_text = [](KneeParameters& p, const std::string& value, const std::string& source) {
+        if (value.find_first_of("\"\\\n\r\t") != std::string::npos)
+          throw InputError(source, "patella.native.mesh",
+                           "the path '" + value + "' holds a quote, a backslash or a control character, which a configuration file cannot carry");
+        p.patella.native.mesh_path = value.empty() ? std::string() : std::filesystem::absolute(value).lexically_normal().string();
+      };
+      e.get_text = [](const KneeParameters& p) { return p.patella.native.mesh_path; };
+      v.push_back(e);
+    }
+    {
+      Entry e;
+      e.info = {"patella.native.mesh_unit", ParameterType::kText,
+                "Native patella mesh: the length unit of its coordinates, mm or m."};
+      e.set_text = [](KneeParameters& p, const std::string& value, const std::string& source) {
+        p.patella.native.mesh_unit = ParseLengthUnit(value, source, "patella.native.mesh_unit");
+      };
+      e.get_text = [](const KneeParameters& p) { return std::string(LengthUnitSymbol(p.patella.native.mesh_unit)); };
+      v.push_back(e);
+    }
+    for (const bool lateral : {true, false}) {
+      const std::string key = lateral ? "patella.native.mesh_lateral_axis" : "patella.native.mesh_anterior_axis";
+      Entry e;
+      e.info = {key, ParameterType::kText,
+                lateral ? "Native patella mesh: its approximate lateral axis in the mesh's own frame (+x, -x, +y, -y, +z, -z), the knee's medio-lateral axis: the facet-angle sections are orthogonal to the sagittal plane it defines."
+                        : "Native patella mesh: its approximate anterior axis in the mesh's own frame (+x ... -z); the patellar plane's normal is the mean normal of the surface facing within 30 deg of it."};
+      e.set_text = [key, lateral](KneeParameters& p, const std::string& value, const std::string& source) {
+        (lateral ? p.patella.native.mesh_lateral_M : p.patella.native.mesh_anterior_M) = ParseSignedAxis(value, source, key);
+      };
+      e.get_text = [lateral](const KneeParameters& p) {
+        return FormatSignedAxis(lateral ? p.patella.native.mesh_lateral_M : p.patella.native.mesh_anterior_M);
+      };
+      v.push_back(e);
+    }
+    v.push_back(Choice("patella.native.mesh_side", "side", "left", "right",
+                       [](KneeParameters& p) { return &p.patella.native.mesh_left_knee; },
+                       "Native patella mesh: right or left patella; a left one is mirrored medio-laterally into a right one (the model is a right knee)."));
     v.push_back(Real("patella.native.cartilage_youngs_modulus_MPa",
                      [](KneeParameters& p) { return &p.patella.cartilage.youngs_modulus; }, kMegapascal, 0, true, inf,
                      "Native patella: cartilage Young's modulus E of its elastic-foundation contact on the femoral component (5, as knee FE models: Li et al. 1999, Pena et al. 2006)."));

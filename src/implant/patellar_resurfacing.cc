@@ -9,6 +9,7 @@
 #include "kneesim/common/error.h"
 #include "kneesim/geometry/mesh_proximity.h"
 #include "kneesim/geometry/plane_cut.h"
+#include "kneesim/implant/native_patella_mesh.h"
 #include "kneesim/implant/polyethylene_thickness.h"
 
 namespace kneesim {
@@ -59,7 +60,7 @@ PlacedNative PlaceNative(const ImplantDescription& implant, const NativePatellaP
   const ImplantLandmarks& L = implant.landmarks;
   const double spread = (L.patella_distal_pole.lateral_G - L.patella_distal_pole.medial_G).norm();
   PlacedNative placed;
-  placed.native = GenerateNativePatella(p, spread);
+  placed.native = MakeNativePatella(p, spread);  // parametric, or from patella.native.mesh
   const TriangleMesh& button = implant.patellar_button.contact_surface_G;
   if (button.vertex_count() == 0)
     throw InputError(implant.source, "patellar_button", "has no contact surface to place the native patella at");
@@ -125,6 +126,16 @@ PatellarResurfacing ResurfaceNativePatella(const ImplantDescription& implant, co
     throw InputError(implant.source, "patellar_button", s.str());
   }
   const PlaneCut cut = CutWithPlane(out.native_body_G, Vector3::UnitY(), out.cut_y);
+  // The cap is a fan from the cut's area centroid: it is the cut face only if the cut
+  // is star-shaped about it (every convex cut is; a mesh's need not be).
+  for (std::size_t t = 0; t < cut.cap.triangle_count(); ++t) {
+    if (!(cut.cap.CalcAreaNormal(std::int32_t(t)).y() > 0)) continue;
+    std::ostringstream s;
+    s << "the cut face at y = " << out.cut_y * 1e3
+      << " mm is not star-shaped about its area centroid (two pieces, or deeply notched): the button cannot be "
+         "centred on it";
+    throw InputError(p.mesh_path.empty() ? implant.source : p.mesh_path, "resection", s.str());
+  }
   out.bone_removed = out.cut_y - ridge_y;
   out.cut_surface_G = cut.cap;
   out.cut_centroid_G = cut.cap_centroid;

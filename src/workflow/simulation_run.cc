@@ -27,9 +27,19 @@ namespace kneesim {
 const char* GetKneesimVersion() { return KNEESIM_VERSION; }
 
 namespace {
+// The request's input files, and the native patella's mesh when the run reads one
+// (its content belongs to the run's identity, as the implant's meshes do).
+std::vector<InputFile> ListInputFiles(const RunRequest& request) {
+  std::vector<InputFile> files = request.inputs;
+  const PatellaParameters& patella = request.parameters.patella;
+  if (patella.kind != PatellaKind::kResurfaced && !patella.native.mesh_path.empty())
+    files.push_back({"patella_mesh", patella.native.mesh_path});
+  return files;
+}
+
 nlohmann::json DescribeInputs(const RunRequest& request) {
   nlohmann::json inputs = nlohmann::json::array();
-  for (const InputFile& input : request.inputs) {
+  for (const InputFile& input : ListInputFiles(request)) {
     nlohmann::json entry = {{"role", input.role}, {"path", input.path}};
     if (std::filesystem::is_regular_file(input.path)) entry["fnv1a64"] = CalcFileHash(input.path);
     inputs.push_back(entry);
@@ -127,7 +137,7 @@ std::string CalcRunKey(const RunRequest& request, bool with_solver_settings) {
   identity << FormatConfiguration(parameters) << "\nimplant " << request.implant.name << " "
            << request.implant.source << " geometry " << CalcGeometryHash(request.implant) << "\nloads "
            << request.loads.source << " " << request.loads.samples.size() << "\nactivity " << request.activity;
-  for (const InputFile& input : request.inputs) {
+  for (const InputFile& input : ListInputFiles(request)) {
     identity << "\ninput " << input.role << " " << input.path;
     if (std::filesystem::is_regular_file(input.path)) identity << " " << CalcFileHash(input.path);
   }

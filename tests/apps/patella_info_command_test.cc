@@ -6,6 +6,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,8 @@
 #include "../test_support.h"
 #include "kneesim/geometry/mesh_io.h"
 #include "kneesim/geometry/mesh_validation.h"
+#include "kneesim/output/results_csv_reader.h"
+#include "short_loads.h"
 
 namespace kneesim {
 namespace {
@@ -101,6 +104,143 @@ TEST_CASE("patella keys: bad values are refused with exit 3 naming the key and t
     CHECK(run.exit_code == 3);
     CHECK_THAT(run.output, Catch::Contains(row.expected_a) && Catch::Contains(row.expected_b));
   }
+}
+
+// The parametric native patella's mesh, as patella-info writes it, is the model's
+// patella through patella.native.mesh: it differs from the parametric shape only by
+// its file's float32 coordinates (about 4e-9 m) and its vertex order. The solve stops
+// within 0.05 N on every force equation (solver.force_tolerance_N): against tendons of
+// 500 N/mm and a cartilage foundation of about 10^3 N/mm over the patch, that leaves
+// the patella's pose uncertain by about 1e-4 mm and 1e-3 deg. The tolerances below
+// are ten times those, and the PF force's 0.5 N ten times the equation tolerance.
+TEST_CASE("native patella from a mesh through the binary: the parametric patella's written mesh runs the same "
+          "knee bend as the parametric patella",
+          "[apps]") {
+  const fs::path dir = test::ProcessTempDir("patella-mesh-run");
+  const CliRun info = RunKneesim("patella-info --write-meshes '" + (dir / "meshes").string() + "'", dir);
+  INFO(info.output);
+  REQUIRE(info.exit_code == 0);
+  // The written mesh read back by patella-info: the parametric patella's figures.
+  const fs::path mesh = dir / "meshes" / "native_patella.stl";
+  const CliRun back = RunKneesim("patella-info '" + mesh.string() + "'", dir);
+  INFO(back.output);
+  REQUIRE(back.exit_code == 0);
+  CHECK_THAT(back.output, Catch::Contains("width_mm:        43.000") && Catch::Contains("height_mm:       34.000") &&
+                              Catch::Contains("thickness_mm:    23.000") &&
+                              Catch::Contains("lateral_facet_angle_deg: 23.000") &&
+                              Catch::Contains("medial_facet_angle_deg:  27.000") &&
+                              Catch::Contains("ridge_ml_offset_mm:      -1.700"));
+  // Every 5th sample of the knee bend's first 1.5 s: 31 samples, 0 to about 40 deg.
+  std::vector<std::size_t> samples;
+  for (std::size_t i = 0; i <= 150; i += 5) samples.push_back(i);
+  const fs::path loads = test::WriteKneeBendSamples(dir / "loads.csv", samples);
+  const auto run = [&](const std::string& name, const std::string& sets) {
+    const CliRun r = RunKneesim("run --quiet --loads '" + loads.string() + "' --set patella.kind=native " + sets +
+                                    " --out '" + (dir / name).string() + "'",
+                                dir);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    return ReadResultsCsv(dir / name / "results.csv");
+  };
+  const ResultsTable parametric = run("parametric", "");
+  const ResultsTable from_mesh = run("mesh", "--set 'patella.native.mesh=" + mesh.string() + "'");
+  REQUIRE(from_mesh.rows.size() == samples.size());
+  REQUIRE(parametric.rows.size() == samples.size());
+  struct Column {
+    const char* name;
+    double tolerance;
+  };
+  double largest_pf = 0;
+  for (const Column c : {Column{"pf_force_N", 0.5}, Column{"patella_shift_mm", 1e-3}, Column{"patella_tilt_deg", 1e-2},
+                         Column{"patella_flexion_deg", 1e-2}, Column{"patella_spin_deg", 1e-2},
+                         Column{"p_FP_x_mm", 1e-3}, Column{"p_FP_y_mm", 1e-3}, Column{"p_FP_z_mm", 1e-3},
+                         Column{"pt_force_N", 0.5}}) {
+    const std::size_t a = parametric.FindColumn(c.name), b = from_mesh.FindColumn(c.name);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      INFO(c.name << " at sample " << samples[i]);
+      CHECK(std::abs(parametric.rows[i][a] - from_mesh.rows[i][b]) <= c.tolerance);
+      if (std::string(c.name) == "pf_force_N") largest_pf = std::max(largest_pf, parametric.rows[i][a]);
+    }
+  }
+  CHECK(largest_pf > 100);  // the patella is loaded: the comparison is not of zeros
+}
+
+TEST_CASE("native patella from a mesh: a resected, an open or a non-manifold mesh is refused with exit 3 naming "
+          "the file",
+          "[apps]") {
+  const fs::path dir = test::ProcessTempDir("patella-mesh-bad");
+  const CliRun info = RunKneesim("patella-info --write-meshes '" + (dir / "meshes").string() + "'", dir);
+  REQUIRE(info.exit_code == 0);
+  // An open mesh: the cut face alone. A non-manifold one: the native patella with a
+  // triangle written twice.
+  const fs::path open = dir / "meshes" / "cut_surface.stl";
+  TriangleMesh doubled = ReadMeshFile(dir / "meshes" / "native_patella.stl", MeshReadOptions{});
+  doubled.triangles.push_back(doubled.triangles.front());
+  const fs::path non_manifold = dir / "doubled.stl";
+  WriteStlFile(doubled, non_manifold, LengthUnit::kMillimetre, "test");
+  struct Row {
+    std::string arguments, expected_a, expected_b;
+  };
+  const std::string loads = test::WriteShortLoads(dir / "loads.csv", 2).string();
+  for (const Row& row : {
+           Row{"patella-info '" + open.string() + "'", open.string() + ": is not a closed surface", "boundary edges"},
+           Row{"run --quiet --loads '" + loads + "' --set patella.kind=native --set 'patella.native.mesh=" +
+                   non_manifold.string() + "' --out '" + (dir / "run").string() + "'",
+               non_manifold.string() + ": is not a closed surface", "3 non-manifold edges"},
+           Row{"patella-info '" + (dir / "missing.stl").string() + "'", (dir / "missing.stl").string(), ""},
+           Row{"patella-info --set patella.native.mesh_side=up", "patella.native.mesh_side", "'up'"},
+       }) {
+    const CliRun run = RunKneesim(row.arguments, dir);
+    INFO(row.arguments << "\n" << run.output);
+    CHECK(run.exit_code == 3);
+    CHECK_THAT(run.output, Catch::Contains(row.expected_a) && Catch::Contains(row.expected_b));
+  }
+}
+
+TEST_CASE("native patella from a mesh: the gc6-dm resected patella is refused by patella-info and run", "[apps][gc6]") {
+  KNEESIM_REQUIRE_GC6_OR_SKIP();
+  const fs::path dir = test::ProcessTempDir("patella-mesh-gc6");
+  const std::string bone = (test::Gc6Dir() / "patella_bone.stl").lexically_normal().string();
+  const std::string loads = test::WriteShortLoads(dir / "loads.csv", 2).string();
+  for (const std::string& arguments :
+       {"patella-info '" + bone + "' --unit m --lateral +z --anterior +x",
+        "run --quiet --loads '" + loads + "' --set patella.kind=native-resurfaced --set 'patella.native.mesh=" + bone +
+            "' --set patella.native.mesh_unit=m --set patella.native.mesh_lateral_axis=+z "
+            "--set patella.native.mesh_anterior_axis=+x --out '" + (dir / "run").string() + "'"}) {
+    const CliRun run = RunKneesim(arguments, dir);
+    INFO(arguments << "\n" << run.output);
+    CHECK(run.exit_code == 3);
+    CHECK_THAT(run.output, Catch::Contains(bone + ": no articular ridge found: the posterior surface is planar within") &&
+                               Catch::Contains("a resected patella cannot be a native one"));
+    CHECK_THAT(run.output, !Catch::Contains("lateral_facet_angle_deg"));
+  }
+}
+
+TEST_CASE("implant-info with a native patella prints its facet angles and its seat", "[apps]") {
+  const fs::path dir = test::ProcessTempDir("implant-info-native");
+  const CliRun plain = RunKneesim("implant-info kneesim-uc-size4", dir);
+  CHECK_THAT(plain.output, !Catch::Contains("facet_angle_deg"));
+  const CliRun native = RunKneesim(
+      "implant-info kneesim-uc-size4 --set patella.kind=native-resurfaced --set patella.native.medial_facet_angle_deg=31",
+      dir);
+  INFO(native.output);
+  CHECK(native.exit_code == plain.exit_code);
+  CHECK_THAT(native.output, Catch::Contains("parametric native patella") &&
+                                Catch::Contains("lateral_facet_angle_deg: 23.000") &&
+                                Catch::Contains("medial_facet_angle_deg:  31.000") &&
+                                Catch::Contains("seated on the trochlea") && Catch::Contains("resurfaced"));
+  // A native mesh: its own angles, from the file.
+  REQUIRE(RunKneesim("patella-info --set patella.native.lateral_facet_angle_deg=17 --write-meshes '" +
+                         (dir / "m").string() + "'",
+                     dir)
+              .exit_code == 0);
+  const CliRun mesh = RunKneesim(
+      "implant-info kneesim-uc-size4 --set 'patella.native.mesh=" + (dir / "m" / "native_patella.stl").string() + "'",
+      dir);
+  INFO(mesh.output);
+  CHECK_THAT(mesh.output, Catch::Contains("native patella from the mesh") &&
+                              Catch::Contains("lateral_facet_angle_deg: 17.000") &&
+                              Catch::Contains("ridge_ml_offset_mm:      -1.700"));
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "kneesim/geometry/mesh_io.h"
 #include "kneesim/implant/implant_description.h"
 
 namespace kneesim {
@@ -42,6 +43,14 @@ struct NativePatellaParameters {
   double height_mm = 34.0;                ///< H, proximo-distal
   double thickness_mm = 23.0;             ///< T, anterior plane to the ridge's deepest point
   double resolution_mm = 1.0;             ///< largest row and column spacing of the mesh
+  /// A native patella from a closed mesh instead of the shape above
+  /// (kneesim/implant/native_patella_mesh.h): the file's absolute path ("" for the
+  /// parametric shape, the default). The shape keys above are then unused.
+  std::string mesh_path;
+  LengthUnit mesh_unit = LengthUnit::kMillimetre;     ///< unit of the file's coordinates
+  Vector3 mesh_lateral_M = Vector3::UnitX();   ///< the mesh's approximate lateral axis, in its own frame M
+  Vector3 mesh_anterior_M = Vector3::UnitY();  ///< its approximate anterior axis
+  bool mesh_left_knee = false;  ///< the mesh is a left patella: mirrored medio-laterally into a right one
 };
 
 /// The patella, in its frame N (m).
