@@ -130,7 +130,7 @@ TEST_CASE("native patella from a mesh through the binary: the parametric patella
                               Catch::Contains("lateral_facet_angle_deg: 23.000") &&
                               Catch::Contains("medial_facet_angle_deg:  27.000") &&
                               Catch::Contains("ridge_ml_offset_mm:      -1.700"));
-  // Every 5th sample of the knee bend's first 1.5 s: 31 samples, 0 to about 40 deg.
+  // Every 5th sample of the knee bend's first 1.5 s: 31 samples, 0 to 49 deg of flexion.
   std::vector<std::size_t> samples;
   for (std::size_t i = 0; i <= 150; i += 5) samples.push_back(i);
   const fs::path loads = test::WriteKneeBendSamples(dir / "loads.csv", samples);

@@ -159,6 +159,28 @@ TEST_CASE("native patella from a mesh: placed and resurfaced on the implant as t
   CheckSamePair(b.implant.landmarks.patella_distal_pole, a.implant.landmarks.patella_distal_pole, kFilePointTolerance);
 }
 
+TEST_CASE("native patella from a mesh: a resection that leaves two islands is refused, naming the file",
+          "[implant]") {
+  // A patella with a V-shaped groove 12 mm deep along its ridge (two ridges, 6 mm
+  // either side): the 8.5 mm cut from the deepest points crosses the two ridges apart,
+  // not the groove, so the cut face is two islands, and no fan from its centroid
+  // covers it.
+  const NativePatellaParameters p;
+  NativePatella grooved = GenerateNativePatella(p, 0.0);
+  const double r = p.ridge_ml_offset_mm * kMm;
+  for (std::size_t i = 0; i < grooved.articular_surface_N.vertex_count(); ++i) {  // the body's first vertices
+    Vector3& v = grooved.body_N.vertices[i];
+    if (std::abs(v.x() - r) < 6 * kMm) v.y() += 2 * (6 * kMm - std::abs(v.x() - r));
+  }
+  REQUIRE(ValidateMesh(grooved.body_N).ok());
+  KneeParameters k;
+  const std::string path = WriteStl(grooved.body_N, "grooved.stl").string();
+  SetParameter(&k, "patella.native.mesh", path, "test");
+  CHECK_NOTHROW(MakeNativePatellaImplant(Size4(), k.patella.native));
+  CHECK_THAT(test::InputErrorOf([&] { ResurfaceNativePatella(Size4(), k.patella.native, 0.0, 0.0); }),
+             Catch::StartsWith(path + ": resection: the cut face at y = ") && Catch::Contains("not star-shaped"));
+}
+
 TEST_CASE("native patella from a mesh: open, non-manifold and resected meshes are refused naming the file",
           "[implant]") {
   const NativePatella parametric = GenerateNativePatella(NativePatellaParameters{}, 0.0);
