@@ -69,8 +69,10 @@ void RunPatellaInfo(const PatellaInfoOptions& o) {
   KneeParameters parameters;
   for (const std::string& set : o.sets) ApplyOverride(set, "--set", &parameters);
   NativePatellaParameters& p = parameters.patella.native;
-  const Vector3 lateral = ParseSignedAxis(o.lateral, "--lateral", ""), anterior = ParseSignedAxis(o.anterior, "--anterior", "");
-  if (o.side != "right" && o.side != "left") throw InputError("--side", "", "expected right or left, got '" + o.side + "'");
+  const Vector3 lateral = ParseSignedAxis(o.lateral, "--lateral", "");
+  const Vector3 anterior = ParseSignedAxis(o.anterior, "--anterior", "");
+  if (o.side != "right" && o.side != "left")
+    throw InputError("--side", "", "expected right or left, got '" + o.side + "'");
   if (!o.file.empty()) {
     // MESH is patella.native.mesh with --unit, --lateral, --anterior and --side.
     p.mesh_path = o.file;

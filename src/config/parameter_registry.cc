@@ -150,7 +150,7 @@ const std::vector<Entry>& Entries() {
     {
       Entry e;
       e.info = {"patella.kind", ParameterType::kText,
-                "resurfaced: the implant's own patellar button and landmarks (the default); native: the parametric native patella (patella.native.*), its cartilage on the femoral component; native-resurfaced: that patella resurfaced with the implant's button (resection by the button's thickness, button on the cut's area centroid plus patella.button.*_offset_mm). docs/patella.md."};
+                "resurfaced: the implant's own patellar button and landmarks (the default); native: the parametric native patella (patella.native.*) or the one patella.native.mesh gives, its cartilage on the femoral component; native-resurfaced: that patella resurfaced with the implant's button (resection by the button's thickness, button on the cut's area centroid plus patella.button.*_offset_mm). docs/patella.md."};
       e.set_text = [](KneeParameters& p, const std::string& value, const std::string& source) {
         if (value == "resurfaced") p.patella.kind = PatellaKind::kResurfaced;
         else if (value == "native") p.patella.kind = PatellaKind::kNative;

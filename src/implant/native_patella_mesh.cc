@@ -179,7 +179,8 @@ NativePatellaMeshReading ExtractNativePatella(const TriangleMesh& mesh_M, const 
   // The contact patch, and its ridge.
   patella.articular_surface_N = CalcArticularSurface(body);
   if (patella.articular_surface_N.triangle_count() == 0)
-    throw InputError(source, "", "no triangle faces posterior: the mesh has no articular surface (check the anterior axis)");
+    throw InputError(source, "",
+                     "no triangle faces posterior: the mesh has no articular surface (check the anterior axis)");
   RefuseDegenerateContactMesh(patella.articular_surface_N, source);
   out.articular_area = patella.articular_surface_N.CalcArea();
   out.articular_relief = CalcRelief(patella.articular_surface_N);

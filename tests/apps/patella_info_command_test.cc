@@ -16,6 +16,7 @@
 #include "../test_support.h"
 #include "kneesim/geometry/mesh_io.h"
 #include "kneesim/geometry/mesh_validation.h"
+#include "kneesim/implant/native_patella.h"
 #include "kneesim/output/results_csv_reader.h"
 #include "short_loads.h"
 
@@ -169,12 +170,12 @@ TEST_CASE("native patella from a mesh: a resected, an open or a non-manifold mes
           "the file",
           "[apps]") {
   const fs::path dir = test::ProcessTempDir("patella-mesh-bad");
-  const CliRun info = RunKneesim("patella-info --write-meshes '" + (dir / "meshes").string() + "'", dir);
-  REQUIRE(info.exit_code == 0);
-  // An open mesh: the cut face alone. A non-manifold one: the native patella with a
-  // triangle written twice.
-  const fs::path open = dir / "meshes" / "cut_surface.stl";
-  TriangleMesh doubled = ReadMeshFile(dir / "meshes" / "native_patella.stl", MeshReadOptions{});
+  // An open mesh: the parametric patella's articular surface alone. A non-manifold
+  // one: its body with a triangle written twice.
+  const NativePatella native = GenerateNativePatella(NativePatellaParameters{}, 0.0);
+  const fs::path open = dir / "articular_surface.stl";
+  WriteStlFile(native.articular_surface_N, open, LengthUnit::kMillimetre, "test");
+  TriangleMesh doubled = native.body_N;
   doubled.triangles.push_back(doubled.triangles.front());
   const fs::path non_manifold = dir / "doubled.stl";
   WriteStlFile(doubled, non_manifold, LengthUnit::kMillimetre, "test");
@@ -218,29 +219,28 @@ TEST_CASE("native patella from a mesh: the gc6-dm resected patella is refused by
 
 TEST_CASE("implant-info with a native patella prints its facet angles and its seat", "[apps]") {
   const fs::path dir = test::ProcessTempDir("implant-info-native");
-  const CliRun plain = RunKneesim("implant-info kneesim-uc-size4", dir);
-  CHECK_THAT(plain.output, !Catch::Contains("facet_angle_deg"));
   const CliRun native = RunKneesim(
       "implant-info kneesim-uc-size4 --set patella.kind=native-resurfaced --set patella.native.medial_facet_angle_deg=31",
       dir);
   INFO(native.output);
-  CHECK(native.exit_code == plain.exit_code);
+  CHECK(native.exit_code == 0);  // the built-in implant passes its placement checks
   CHECK_THAT(native.output, Catch::Contains("parametric native patella") &&
                                 Catch::Contains("lateral_facet_angle_deg: 23.000") &&
                                 Catch::Contains("medial_facet_angle_deg:  31.000") &&
-                                Catch::Contains("seated on the trochlea") && Catch::Contains("resurfaced"));
-  // A native mesh: its own angles, from the file.
-  REQUIRE(RunKneesim("patella-info --set patella.native.lateral_facet_angle_deg=17 --write-meshes '" +
-                         (dir / "m").string() + "'",
-                     dir)
-              .exit_code == 0);
-  const CliRun mesh = RunKneesim(
-      "implant-info kneesim-uc-size4 --set 'patella.native.mesh=" + (dir / "m" / "native_patella.stl").string() + "'",
-      dir);
-  INFO(mesh.output);
-  CHECK_THAT(mesh.output, Catch::Contains("native patella from the mesh") &&
-                              Catch::Contains("lateral_facet_angle_deg: 17.000") &&
-                              Catch::Contains("ridge_ml_offset_mm:      -1.700"));
+                                Catch::Contains("seated on the trochlea") &&
+                                Catch::Contains("resurfaced (patella.kind = native-resurfaced): button 8.500 mm thick"));
+  // A native mesh (with the implant's own patella running): its own angles, from the file.
+  NativePatellaParameters p;
+  p.lateral_facet_angle_deg = 17;
+  const fs::path mesh = dir / "native_17.stl";
+  WriteStlFile(GenerateNativePatella(p, 0.0).body_N, mesh, LengthUnit::kMillimetre, "test");
+  const CliRun from_mesh = RunKneesim("implant-info kneesim-uc-size4 --set 'patella.native.mesh=" + mesh.string() + "'", dir);
+  INFO(from_mesh.output);
+  CHECK(from_mesh.exit_code == 0);
+  CHECK_THAT(from_mesh.output, Catch::Contains("native patella from the mesh " + mesh.string()) &&
+                                   Catch::Contains("lateral_facet_angle_deg: 17.000") &&
+                                   Catch::Contains("medial_facet_angle_deg:  27.000") &&
+                                   Catch::Contains("ridge_ml_offset_mm:      -1.700"));
 }
 
 }  // namespace

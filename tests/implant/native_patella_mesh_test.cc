@@ -19,6 +19,7 @@
 #include "kneesim/implant/parametric_implant.h"
 #include "kneesim/implant/patellar_resurfacing.h"
 #include "kneesim/math/rotation.h"
+#include "kneesim/workflow/simulation_run.h"
 #include "../test_support.h"
 
 namespace kneesim {
@@ -247,6 +248,28 @@ TEST_CASE("native patella: the flattest parametric shapes keep their ridge (reli
       CHECK(r.articular_relief > kMinArticularRelief);
       CHECK(std::abs(r.facets.lateral_angle / kDeg - 5) < 1e-9);
     }
+}
+
+TEST_CASE("a run with a mesh patella: its run key follows the mesh file's content",
+          "[implant][workflow]") {
+  // A resumed run must not mix two versions of the patella: the key, which a
+  // checkpoint carries, changes with the mesh file's bytes under the same path.
+  RunRequest request;
+  request.implant = Size4();
+  request.parameters.patella.kind = PatellaKind::kNative;
+  const NativePatella patella = GenerateNativePatella(NativePatellaParameters{}, 0.0);
+  const std::string path = WriteStl(patella.body_N, "keyed.stl").string();
+  SetParameter(&request.parameters, "patella.native.mesh", path, "test");
+  const std::string before = CalcRunKey(request);
+  TriangleMesh moved = patella.body_N;
+  for (Vector3& v : moved.vertices) v.x() += 1e-4;
+  WriteStl(moved, "keyed.stl");
+  CHECK(CalcRunKey(request) != before);
+  // With the implant's own patella the mesh is not read, and not an input.
+  request.parameters.patella.kind = PatellaKind::kResurfaced;
+  const std::string resurfaced = CalcRunKey(request);
+  WriteStl(patella.body_N, "keyed.stl");
+  CHECK(CalcRunKey(request) == resurfaced);
 }
 
 TEST_CASE("native patella mesh keys: the path stored absolute, units, axes and side read back; bad ones refused",
