@@ -272,7 +272,7 @@ TEST_CASE("a run with a mesh patella: its run key follows the mesh file's conten
   CHECK(CalcRunKey(request) == resurfaced);
 }
 
-TEST_CASE("native patella mesh keys: the path stored absolute, units, axes and side read back; bad ones refused",
+TEST_CASE("native patella mesh keys: the path stored absolute, units, axes and side read back, and bad ones refused",
           "[implant][config]") {
   KneeParameters k;
   SetParameter(&k, "patella.native.mesh", "some/dir/../patella.stl", "--set");
