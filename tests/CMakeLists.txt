@@ -23,6 +23,7 @@ add_executable(kneesim_tests
   implant/parametric_implant_test.cc
   implant/native_patella_test.cc
   implant/polyethylene_thickness_test.cc
+  implant/native_patella_mesh_test.cc
   geometry/plane_cut_test.cc
   numerics/implicit_integrator_test.cc
   mechanics/contact_law_test.cc
