@@ -97,6 +97,7 @@ kneesim_layer(implant
     implant/opensim_implant_import.cc
     implant/implant_placement_check.cc
     implant/polyethylene_thickness.cc
+    implant/component_placement.cc
     implant/native_patella.cc
     implant/native_patella_mesh.cc
     implant/patellar_facet_angle.cc

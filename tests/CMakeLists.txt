@@ -24,6 +24,7 @@ add_executable(kneesim_tests
   implant/native_patella_test.cc
   implant/polyethylene_thickness_test.cc
   implant/native_patella_mesh_test.cc
+  implant/component_placement_test.cc
   geometry/plane_cut_test.cc
   numerics/implicit_integrator_test.cc
   mechanics/contact_law_test.cc

@@ -16,6 +16,7 @@ namespace kneesim {
 namespace {
 
 using units::kMegapascal;
+using units::kDegree;
 using units::kMillimetre;
 using units::kNewtonPerMillimetre;
 
@@ -240,6 +241,49 @@ const std::vector<Entry>& Entries() {
                      "native-resurfaced: the button's axis from the cut's area centroid, medio-lateral, + lateral (Sauer et al. 2022 medialized by 2.5 mm: -2.5)."));
     v.push_back(Real("patella.button.pd_offset_mm", [](KneeParameters& p) { return &p.patella.button_pd_offset; },
                      kMillimetre, -15, false, 15, "native-resurfaced: the button's axis from the cut's area centroid, proximo-distal, + proximal."));
+    // Placement and attachments (implant/component_placement.h): G at full extension,
+    // x lateral, y anterior, z proximal, a right knee.
+    v.push_back(Real("placement.femoral_component.flexion_deg",
+                     [](KneeParameters& p) { return &p.placement.femoral_flexion; }, kDegree, -15, false, 15,
+                     "Femoral component rotation about C, about x (lateral), the knee's flexion sense: + flexes the component on the femur (its flange tilts anteriorly)."));
+    v.push_back(Real("placement.femoral_component.varus_valgus_deg",
+                     [](KneeParameters& p) { return &p.placement.femoral_varus_valgus; }, kDegree, -10, false, 10,
+                     "Femoral component rotation about C, about y (anterior), after the flexion: + lowers the lateral condyle and raises the medial one."));
+    v.push_back(Real("placement.femoral_component.internal_rotation_deg",
+                     [](KneeParameters& p) { return &p.placement.femoral_internal_rotation; }, kDegree, -15, false, 15,
+                     "Femoral component rotation about C, about z (proximal), last: + internal (the flange turns medially; right knee)."));
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::string a(1, "xyz"[axis]);
+      v.push_back(Real("placement.femoral_component.translation_" + a + "_mm",
+                       [axis](KneeParameters& p) { return &p.placement.femoral_translation(axis); }, kMillimetre, -10,
+                       false, 10, "Femoral component translation along " + a + " (G: x lateral, y anterior, z proximal), after its rotation; C and the femur's attachments stay."));
+    }
+    v.push_back(Real("placement.insert.posterior_slope_deg",
+                     [](KneeParameters& p) { return &p.placement.insert_posterior_slope; }, kDegree, -10, false, 15,
+                     "Tibial insert tilt about the lateral axis through O: + the articular surface falls posteriorly (added posterior slope)."));
+    v.push_back(Real("placement.insert.ml_offset_mm", [](KneeParameters& p) { return &p.placement.insert_ml_offset; },
+                     kMillimetre, -10, false, 10, "Tibial insert translation on the tibia, medio-lateral, + lateral; the tibia's attachments and O stay."));
+    v.push_back(Real("placement.insert.ap_offset_mm", [](KneeParameters& p) { return &p.placement.insert_ap_offset; },
+                     kMillimetre, -10, false, 10, "Tibial insert translation on the tibia, antero-posterior, + anterior."));
+    const std::pair<const char*, Vector3 ComponentPlacement::*> attachments[] = {
+        {"patellar_tendon_tibial", &ComponentPlacement::patellar_tendon_tibial_offset},
+        {"patellar_tendon_patellar", &ComponentPlacement::patellar_tendon_patellar_offset},
+        {"quadriceps_medial_origin", &ComponentPlacement::quadriceps_medial_origin_offset},
+        {"quadriceps_lateral_origin", &ComponentPlacement::quadriceps_lateral_origin_offset},
+        {"mcl_femoral", &ComponentPlacement::mcl_femoral_offset},
+        {"mcl_tibial", &ComponentPlacement::mcl_tibial_offset},
+        {"lcl_femoral", &ComponentPlacement::lcl_femoral_offset},
+        {"lcl_tibial", &ComponentPlacement::lcl_tibial_offset}};
+    for (const auto& [name, field] : attachments) {
+      for (int axis = 0; axis < 3; ++axis) {
+        const std::string a(1, "xyz"[axis]);
+        v.push_back(Real(std::string("attachments.") + name + "_offset_" + a + "_mm",
+                         [field, axis](KneeParameters& p) { return &(p.placement.*field)(axis); }, kMillimetre, -20,
+                         false, 20,
+                         std::string("Offset of the ") + name + " attachment along " + a +
+                             " of the body it is on (aligned with G at full extension: x lateral, y anterior, z proximal)."));
+      }
+    }
     v.push_back(Real("solver.force_tolerance_N", [](KneeParameters& p) { return &p.solver.force_tolerance; }, 1.0, 0,
                      true, inf, "Newton: tolerance of every force equation."));
     v.push_back(Real("solver.moment_tolerance_Nm", [](KneeParameters& p) { return &p.solver.moment_tolerance; }, 1.0,

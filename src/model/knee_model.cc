@@ -97,7 +97,8 @@ RotationMatrix KneeModel::CalcFemurRotation(double flexion, double phi, double p
 }
 
 KneeModel::KneeModel(const ImplantDescription& implant_in, const KneeParameters& parameters)
-    : parameters_(parameters), implant_(ChoosePatella(implant_in, parameters.patella)) {
+    : parameters_(parameters),
+      implant_(ChoosePatella(PlaceComponents(implant_in, parameters.placement), parameters.patella)) {
   const ImplantDescription& implant = implant_;
   const ImplantLandmarks& L = implant.landmarks;
   const bool native = parameters.patella.kind == PatellaKind::kNative;

@@ -15,6 +15,7 @@
 #include "kneesim/config/configuration.h"
 #include "kneesim/config/parameter_registry.h"
 #include "kneesim/geometry/mesh_io.h"
+#include "kneesim/implant/component_placement.h"
 #include "kneesim/implant/implant_placement_check.h"
 #include "kneesim/model/knee_model.h"
 #include "kneesim/output/knee_vtk_writer.h"
@@ -116,6 +117,36 @@ std::string DescribeStrictStop(const PlausibilityWarning& w) {
 
 }  // namespace
 
+namespace {
+
+// The placement.* and attachments.* keys that differ from their defaults, as
+// "key = value" (the values as written in a configuration).
+std::string DescribePlacementKeys(const KneeParameters& parameters) {
+  const KneeParameters defaults;
+  std::string text;
+  for (const ParameterInfo& info : ListParameters()) {
+    if (info.key.rfind("placement.", 0) != 0 && info.key.rfind("attachments.", 0) != 0) continue;
+    const std::string value = GetParameter(parameters, info.key);
+    if (value != GetParameter(defaults, info.key)) text += (text.empty() ? "" : ", ") + info.key + " = " + value;
+  }
+  return text;
+}
+
+}  // namespace
+
+void RefuseMisplacingParameters(const ImplantDescription& implant, const KneeParameters& parameters) {
+  if (parameters.placement.IsIdentity()) return;
+  const std::vector<PlacementCheckResult> given = ListPlacementChecks(CheckImplantPlacement(implant));
+  const std::vector<PlacementCheckResult> placed =
+      ListPlacementChecks(CheckImplantPlacement(PlaceComponents(implant, parameters.placement)));
+  for (std::size_t i = 0; i < placed.size() && i < given.size(); ++i) {
+    if (placed[i].pass || !given[i].pass) continue;  // only what the keys broke
+    throw InputError("parameters", DescribePlacementKeys(parameters),
+                     "the implant placed so fails a placement check it passes as given: " + placed[i].message +
+                         " (kneesim implant-info shows the checks; --no-placement-check runs it anyway)");
+  }
+}
+
 std::vector<PlausibilityWarning> CheckPlacementBeforeSolve(const ImplantDescription& implant) {
   std::vector<PlausibilityWarning> warnings;
   for (const PlacementCheckResult& r : ListPlacementChecks(CheckImplantPlacement(implant))) {
@@ -163,6 +194,8 @@ RunOutcome RunSimulation(const RunRequest& request) {
   RefuseFilesystemRoot(request.output_dir, "--out");  // resumed or not
   // A resumed run is checked against its checkpoint instead, below.
   if (!request.resume) CheckRunFolder(request.output_dir, marker, run_key, request.force_output);
+  // Placement keys that put a part off (into another, off its mate): before any file.
+  if (request.check_placement) RefuseMisplacingParameters(request.implant, request.parameters);
   std::error_code error;
   std::filesystem::create_directories(request.output_dir, error);
   if (error) throw InputError(request.output_dir.string(), "", "cannot create the results folder: " + error.message());

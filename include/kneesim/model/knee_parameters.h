@@ -3,6 +3,7 @@
 // command line name them with units (see kneesim/config/configuration.h and
 // docs/configuration.md); this struct holds the converted values.
 
+#include "kneesim/implant/component_placement.h"
 #include "kneesim/implant/native_patella.h"
 #include "kneesim/mechanics/contact_law.h"
 #include "kneesim/mechanics/friction_law.h"
@@ -158,6 +159,9 @@ struct KneeParameters {
   LoadSplitParameters split;
   ContactParameters contact;
   PatellaParameters patella;
+  /// Surgical placement of the components and the soft tissues' attachment offsets
+  /// (keys placement.* and attachments.*), applied to the implant before a run.
+  ComponentPlacement placement;
   SolverParameters solver;
   DynamicsParameters dynamics;
 };

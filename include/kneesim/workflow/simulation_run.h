@@ -117,6 +117,11 @@ struct RunOutcome {
 /// run before any sample is solved.
 RunOutcome RunSimulation(const RunRequest& request);
 
+/// Throws InputError naming the placement.* and attachments.* keys that are set when
+/// the implant placed by them fails a placement check that `implant` as given passes
+/// (a component moved into another or away from its mate).
+void RefuseMisplacingParameters(const ImplantDescription& implant, const KneeParameters& parameters);
+
 /// The implant placement checks (implant/implant_placement_check.h) that `implant`
 /// fails, as warnings with sample -1, the check's name (unit in it), its value and
 /// threshold, and a message naming the implant and its source file.
