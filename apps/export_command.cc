@@ -20,6 +20,7 @@
 #include "kneesim/common/units.h"
 #include "kneesim/fe/calculix_deck.h"
 #include "kneesim/fe/knee_pose_check.h"
+#include "kneesim/fe/patellofemoral_pose_check.h"
 #include "knee_pose_sample.h"
 #include "kneesim/output/opensim_export.h"
 #include "kneesim/output/results_csv_reader.h"
@@ -37,6 +38,7 @@ struct ExportOptions {
   double smoothing_mm = 0.4;
   double penalty_N_per_mm3 = 1e4;
   bool elastoplastic = false;
+  bool patellofemoral = false;  // calculix: the button against the femur (fe-check --patellofemoral's deck)
 };
 
 // Warns when summary.json says the run stopped early: the export then covers only
@@ -59,10 +61,32 @@ void ExportCalculix(const ExportOptions& o) {
   const KneePoseSample sample = LoadKneePoseSample(o.results_dir, o.sample);
   const fe::KneePoseOptions fo =
       MakeKneePoseOptions(sample.parameters, o.element_size_mm, o.smoothing_mm, o.penalty_N_per_mm3, o.elastoplastic);
+  const std::filesystem::path out(o.out);
+  const std::string run_it = std::string("  run it with: cd ") +
+                             (out.has_parent_path() ? out.parent_path().string() : std::string(".")) +
+                             " && OMP_NUM_THREADS=1 ccx -i " + out.stem().string() + "\n";
+  if (o.patellofemoral) {
+    const fe::PatellofemoralPoseInput in =
+        fe::MakePatellofemoralPoseInput(sample.implant, sample.parameters, sample.table, sample.row);
+    fe::CalculixDeck deck = fe::BuildPatellofemoralDeck(in, fo, nullptr);
+    deck.title += "; kneesim export of sample " + std::to_string(o.sample) + " of " + o.results_dir;
+    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+    fe::WriteCalculixDeck(deck, out);
+    std::cout << "kneesim export: the patello-femoral CalculiX deck of sample " << o.sample << " (flexion "
+              << sample.At("flexion_deg") << " deg, axial contact force " << in.force_z_N << " N, "
+              << sample.implant_name << ")\n  " << out.string() << "  (" << deck.ElementCount() << " elements, "
+              << deck.nodes.size() << " nodes; mm, N, MPa; frame Q of the button: z along its axis towards the "
+              << "femur; " << (o.elastoplastic ? "elastoplastic" : "linear elastic")
+              << " polyethylene)\n  sets: BASE (the button's back, fixed), FEMUR and FEMURREF (the rigid femur, "
+                 "loaded along z at FEMURREF), BUTTONMED/BUTTONLAT (the button's x < 0 and x >= 0 sides), "
+                 "FEMURPFMED/FEMURPFLAT; contact pairs CPFMED/CPFLAT between BUTMED/BUTLAT (slave) and "
+                 "FEMPFMED/FEMPFLAT\n"
+              << run_it;
+    return;
+  }
   fe::KneePoseLayout layout;
   fe::CalculixDeck deck = fe::BuildKneePoseDeck(sample.input, fo, &layout);
   deck.title += "; kneesim export of sample " + std::to_string(o.sample) + " of " + o.results_dir;
-  const std::filesystem::path out(o.out);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   fe::WriteCalculixDeck(deck, out);
   std::cout << "kneesim export: the CalculiX deck of sample " << o.sample << " (flexion " << sample.At("flexion_deg")
@@ -71,9 +95,8 @@ void ExportCalculix(const ExportOptions& o) {
             << " nodes; mm, N, MPa; " << (o.elastoplastic ? "elastoplastic" : "linear elastic")
             << " polyethylene)\n  sets: BASE (fixed), FEMUR and FEMURREF (the rigid femur, loaded along z at "
                "FEMURREF), INSERTMED/INSERTLAT, FEMURMED/FEMURLAT; contact pairs CMED/CLAT between "
-               "INSMED/INSLAT (slave) and FEMMED/FEMLAT\n  run it with: cd "
-            << (out.has_parent_path() ? out.parent_path().string() : std::string(".")) << " && OMP_NUM_THREADS=1 ccx -i "
-            << out.stem().string() << "\n";
+               "INSMED/INSLAT (slave) and FEMMED/FEMLAT\n"
+            << run_it;
 }
 
 void Export(const ExportOptions& o) {
@@ -82,6 +105,8 @@ void Export(const ExportOptions& o) {
     return;
   }
   if (o.sample >= 0) throw InputError("export --format opensim", "--sample", "applies to --format calculix only");
+  if (o.patellofemoral)
+    throw InputError("export --format opensim", "--patellofemoral", "applies to --format calculix only");
   const std::filesystem::path dir = o.results_dir;
   if (!std::filesystem::is_directory(dir))
     throw InputError(o.results_dir, "", "is not a folder (expected a results folder written by kneesim run)");
@@ -107,7 +132,8 @@ void AddExportCommand(CLI::App& app) {
       "the OpenSim-JAM (lenhart2015) knee coordinates knee_flex_r ... pf_tz_r in OpenSim axes "
       "(degrees, meters) and forces.sto (contact, tendon and ligament forces, N and N m); see "
       "docs/opensim-export.md. --format calculix --sample N --out FILE.inp: the CalculiX deck of the "
-      "tibio-femoral contact at sample N's solved pose (the deck of fe-check --sample; "
+      "tibio-femoral contact at sample N's solved pose (the deck of fe-check --sample; with --patellofemoral "
+      "the patello-femoral one; "
       "docs/fe-reference.md).");
   cmd->add_option("results_dir", options->results_dir, "results folder of kneesim run (holds results.csv)")
       ->required();
@@ -126,6 +152,9 @@ void AddExportCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--elastoplastic", options->elastoplastic,
                 "calculix: elastoplastic polyethylene (the run's yield pressure and hardening ratio)");
+  cmd->add_flag("--patellofemoral", options->patellofemoral,
+                "calculix: the patello-femoral deck (the button against the femoral component, fe-check "
+                "--patellofemoral's) instead of the tibio-femoral one");
   cmd->callback([options] { Export(*options); });
 }
 

@@ -164,8 +164,10 @@ kneesim_layer(fe
     fe/calculix_runner.cc
     fe/calculix_dat_reader.cc
     fe/hertz_check.cc
+    fe/contact_block_mesh.cc
     fe/knee_pose_check.cc
-  DEPENDS common geometry implant output)
+    fe/patellofemoral_pose_check.cc
+  DEPENDS common geometry implant mechanics model output)
 
 # workflow: whole runs (results folders), sweeps, checkpoints
 kneesim_layer(workflow

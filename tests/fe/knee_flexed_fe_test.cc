@@ -24,16 +24,17 @@
 #include "kneesim/workflow/simulation_run.h"
 
 #include "../test_support.h"
+#include "knee_bend_run.h"
 
 namespace kneesim::fe {
 namespace {
 
 constexpr double mm = units::kMillimetre;
 
-// The samples of loads/knee_bend.csv (601 samples over 6 s, flexion
-// 98 deg (1 - cos(2 pi t / 6 s)) / 2): 77 at 15.09 deg, 172 at 60.19 deg, 267 at
-// 95.10 deg, all going down.
-constexpr int kSample15 = 77, kSample60 = 172, kSample95 = 267;
+using test_support::kSample15;
+using test_support::kSample60;
+using test_support::kSample95;
+using test_support::RunKneeBend;
 
 // Agreement bands of one pose: FE at the test's element size against kneesim.
 // Forces, areas and peaks relative; centres of pressure absolute, m.
@@ -44,27 +45,6 @@ struct PoseBands {
   double medial_area, lateral_area;
   double medial_peak, lateral_peak;
 };
-
-// The kneesim run of the knee bend's first samples, up to `last`.
-ResultsTable RunKneeBend(const std::filesystem::path& dir, int last, ContactLawKind law, RunRequest* request) {
-  const std::filesystem::path loads = dir / "knee_bend_head.csv";
-  {
-    std::ifstream in(std::filesystem::path(KNEESIM_SOURCE_DIR) / "loads" / "knee_bend.csv");
-    std::ofstream out(loads);
-    std::string line;
-    // 31 lines of header and comments, then samples 0..last.
-    for (int i = 0; i < 31 + last + 1 && std::getline(in, line); ++i) out << line << "\n";
-  }
-  request->loads = ReadLoadSeries(loads, LoadReadOptions{});
-  request->implant =
-      ReadImplantDescription(std::filesystem::path(KNEESIM_SOURCE_DIR) / "meshes" / "kneesim-uc-size4" / "implant.toml");
-  request->parameters.contact.law.kind = law;
-  request->activity = "file";
-  request->output_dir = dir / "run";
-  const RunOutcome outcome = RunSimulation(*request);
-  REQUIRE(outcome.complete);
-  return ReadResultsCsv(request->output_dir / "results.csv");
-}
 
 void CheckPose(const std::string& name, int sample, bool elastoplastic, const PoseBands& b) {
   const std::filesystem::path dir = test::ProcessTempDir("kneesim_fe_flexed_" + name + "_");

@@ -43,6 +43,7 @@
 #include <string>
 
 #include "kneesim/fe/calculix_deck.h"
+#include "kneesim/fe/contact_block_mesh.h"
 #include "kneesim/geometry/triangle_mesh.h"
 #include "kneesim/implant/implant_description.h"
 #include "kneesim/output/results_csv_reader.h"
@@ -100,6 +101,8 @@ struct KneePoseOptions {
   /// Load increments of the static step when elastoplastic (the plastic answer
   /// depends on the path; the elastic deck is solved in one increment).
   int plastic_increments = 5;
+  /// The mesh and contact parameters as the shared block builder takes them.
+  ContactBlockOptions block() const;
 };
 
 /// The hardening modulus H of the FE's flow stress that gives the same ratio r of
@@ -142,6 +145,7 @@ struct KneePoseLayout {
   /// The femur caps' rectangles in I: x0, x1, y0, y1, m.
   std::array<std::array<double, 4>, 2> cap_rectangle{};
   std::size_t reference_node = 0;
+  std::array<ContactBlockLayout, 2> blocks{};  ///< each compartment's block and cap
 };
 
 /// The deck (node sets BASE, FEMUR, FEMURREF; surfaces INSMED/INSLAT slaves,
