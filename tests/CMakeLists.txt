@@ -67,6 +67,7 @@ add_executable(kneesim_tests
   fe/wedge_layer_mesh_test.cc
   output/study_statistics_test.cc
   fe/knee_pose_check_test.cc
+  fe/patellofemoral_deck_test.cc
 )
 target_link_libraries(kneesim_tests PRIVATE kneesim::kneesim kneesim_cli_slurm kneesim_warnings Catch2::Catch2)
 target_compile_definitions(kneesim_tests PRIVATE
@@ -134,7 +135,7 @@ set_tests_properties(plot.python PROPERTIES FIXTURES_REQUIRED "plot_run;plot_fig
 # then reports as skipped. Label `fe`; each takes minutes on one core (ctest -L fe,
 # or -LE fe to leave them out).
 add_executable(kneesim_fe_tests fe/fe_test_main.cc fe/hertz_fe_test.cc fe/calculix_plastic_test.cc
-  fe/wedge_layer_ccx_test.cc fe/knee_pose_fe_test.cc fe/knee_flexed_fe_test.cc)
+  fe/wedge_layer_ccx_test.cc fe/knee_pose_fe_test.cc fe/knee_flexed_fe_test.cc fe/patellofemoral_fe_test.cc)
 target_link_libraries(kneesim_fe_tests PRIVATE kneesim::kneesim kneesim_warnings Catch2::Catch2)
 target_compile_definitions(kneesim_fe_tests PRIVATE KNEESIM_SHARED_DIR="${KNEESIM_SHARED_DIR}"
   KNEESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -154,6 +155,9 @@ foreach(angle 15 60 95)
 endforeach()
 add_test(NAME fe.knee.flexed_95deg_elastoplastic COMMAND kneesim_fe_tests "[flexed95ep]")
 set_tests_properties(fe.knee.flexed_95deg_elastoplastic PROPERTIES LABELS fe SKIP_RETURN_CODE 77 TIMEOUT 900
+  ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME fe.patellofemoral.deep_95deg COMMAND kneesim_fe_tests "[pf95]")
+set_tests_properties(fe.patellofemoral.deep_95deg PROPERTIES LABELS fe SKIP_RETURN_CODE 77 TIMEOUT 600
   ENVIRONMENT "OMP_NUM_THREADS=1")
 add_test(NAME fe.wedge.plate_uniaxial COMMAND kneesim_fe_tests "[wedge]")
 set_tests_properties(fe.wedge.plate_uniaxial PROPERTIES LABELS fe SKIP_RETURN_CODE 77 TIMEOUT 120

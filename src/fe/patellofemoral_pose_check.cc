@@ -192,10 +192,30 @@ CalculixDeck BuildPatellofemoralDeck(const PatellofemoralPoseInput& in, const Kn
     spec.area_m2 = in.ks_side_area_m2[side];
     spec.base_z_m = (in.button_base_z_m - c_surface.z()) / r.z();
     spec.base_slope = Eigen::Vector2d(-r.x() / r.z(), -r.y() / r.z());
-    // The button's midline x_Q = 0 is the line x_L = -c.x / R_QL(0, 0) in L (y_L is
-    // normal to x_Q): the side's block stays on its side of it, as the insert's do.
+    // The button's midline x_Q = 0 on the dome's surface, seen in L: a point
+    // (x_L, y_L, z_s) is at x_Q = c.x + R_QL(0, 0) x_L + R_QL(0, 2) z_s (y_L is normal
+    // to x_Q), and z_s falls away from the centre, so the crossing depends on y_L.
+    // The block's side stays short of the crossing nearest the centre over
+    // |y_L| <= 12 mm (fixed-point iterations on z_s), so that its contact surface
+    // stays on its side of the button, as the insert's blocks stay on theirs.
+    double midline = -c_surface.x() / R_QL(0, 0);
+    {
+      double nearest = midline;
+      bool first = true;
+      for (double yl = -12e-3; yl <= 12.001e-3; yl += 1e-3) {
+        double xl = -c_surface.x() / R_QL(0, 0);
+        for (int it = 0; it < 20; ++it) {
+          const std::optional<double> zs = button.SmoothAt(xl, yl, o.smoothing_m);
+          if (!zs) break;
+          xl = -(c_surface.x() + R_QL(0, 2) * *zs) / R_QL(0, 0);
+        }
+        if (first || std::abs(xl) < std::abs(nearest)) nearest = xl;
+        first = false;
+      }
+      midline = nearest;
+    }
     spec.side = side == 0 ? -1 : 1;
-    spec.midline_x_m = -c_surface.x() / R_QL(0, 0);
+    spec.midline_x_m = midline;
     spec.X_deck_block = X_QL;
     // The dome thins to nothing at its rim: the block stops where it is under
     // 0.5 mm thick (along L's z), fitted side by side towards the rim.

@@ -107,4 +107,48 @@ TEST_CASE("export --format calculix writes the deck of a sample's pose with its 
   CHECK(absent.err.find("sample 7") != std::string::npos);
 }
 
+TEST_CASE("export --format calculix --patellofemoral writes the button's deck with its named sets", "[apps][fe]") {
+  const fs::path dir = test::ProcessTempDir("kneesim_export_calculix_pf_test_");
+  // The knee bend to 60 deg (sample 172; 31 header and comment lines), where the
+  // button carries 1.7 kN on both sides of the groove.
+  const fs::path loads = dir / "knee_bend_head.csv";
+  {
+    std::ifstream in(fs::path(KNEESIM_SOURCE_DIR) / "loads" / "knee_bend.csv");
+    std::ofstream out(loads);
+    std::string line;
+    for (int i = 0; i < 31 + 173 && std::getline(in, line); ++i) out << line << "\n";
+  }
+  const fs::path run = dir / "run";
+  REQUIRE(RunCli(dir, "run --quiet --loads \"" + loads.string() + "\" --set contact.law=elastic-foundation --out \"" +
+                          run.string() + "\"")
+              .exit_code == 0);
+  const fs::path deck = dir / "deck" / "pf172.inp";
+  const Run r = RunCli(dir, "export \"" + run.string() +
+                                "\" --format calculix --patellofemoral --sample 172 --element-size-mm 1 --out \"" +
+                                deck.string() + "\"");
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string text = ReadText(deck);
+  // The sets and pairs docs/fe-reference.md names for the button, each once.
+  for (const char* heading :
+       {"*NSET, NSET=BASE", "*NSET, NSET=FEMUR\n", "*NSET, NSET=FEMURREF", "*SURFACE, NAME=BUTMED",
+        "*SURFACE, NAME=BUTLAT", "*SURFACE, NAME=FEMPFMED", "*SURFACE, NAME=FEMPFLAT",
+        "*CONTACT PAIR, INTERACTION=CPFMED", "*CONTACT PAIR, INTERACTION=CPFLAT",
+        "*SOLID SECTION, ELSET=BUTTONMED, MATERIAL=PE", "*SOLID SECTION, ELSET=BUTTONLAT, MATERIAL=PE", "*CLOAD",
+        "*END STEP"}) {
+    INFO(heading);
+    std::size_t count = 0;
+    for (std::size_t at = text.find(heading); at != std::string::npos; at = text.find(heading, at + 1)) ++count;
+    CHECK(count == 1);
+  }
+  // The tibio-femoral deck's names are not in it.
+  CHECK(text.find("INSMED") == std::string::npos);
+  CHECK(CountLines(text, "*STEP") == 1);
+  CHECK(r.out.find("ccx -i pf172") != std::string::npos);
+  // --patellofemoral belongs to the CalculiX deck.
+  const Run opensim = RunCli(dir, "export \"" + run.string() + "\" --patellofemoral");
+  CHECK(opensim.exit_code == 3);
+  CHECK(opensim.err.find("--patellofemoral") != std::string::npos);
+}
+
 }  // namespace kneesim
