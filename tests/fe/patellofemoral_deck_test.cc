@@ -106,16 +106,17 @@ TEST_CASE("patello-femoral deck: the button's blocks fill the dome from its back
 }
 
 TEST_CASE("patello-femoral input: the rigid law and the native patella are refused by key", "[fe][patellofemoral]") {
-  const std::filesystem::path dir = test::ProcessTempDir("kneesim_pf_refuse_");
-  RunRequest request;
-  const ResultsTable table = test_support::RunKneeBend(dir, 3, ContactLawKind::kElasticFoundation, &request);
-  KneeParameters p = request.parameters;
+  // Refused before any row is read: no run needed.
+  const ImplantDescription implant = ReadImplantDescription(std::filesystem::path(KNEESIM_SOURCE_DIR) / "meshes" /
+                                                            "kneesim-uc-size4" / "implant.toml");
+  const ResultsTable table;
+  KneeParameters p;
   p.contact.law.kind = ContactLawKind::kAugmentedLagrangian;
-  CHECK_THAT(test::InputErrorOf([&] { MakePatellofemoralPoseInput(request.implant, p, table, 3); }),
+  CHECK_THAT(test::InputErrorOf([&] { MakePatellofemoralPoseInput(implant, p, table, 0); }),
              Catch::Contains("contact.law"));
-  p = request.parameters;
+  p = KneeParameters{};
   p.patella.kind = PatellaKind::kNative;
-  CHECK_THAT(test::InputErrorOf([&] { MakePatellofemoralPoseInput(request.implant, p, table, 3); }),
+  CHECK_THAT(test::InputErrorOf([&] { MakePatellofemoralPoseInput(implant, p, table, 0); }),
              Catch::Contains("patella.kind"));
 }
 
