@@ -228,7 +228,8 @@ void RunPatellofemoralSample(const FeCheckOptions& o) {
             << " deg from the axis\n  re-evaluated at the row's poses: force " << f.norm() << " N, area "
             << in.ks_area_m2 / (mm * mm) << " mm^2, peak " << in.ks_peak_pressure_Pa / MPa
             << " MPa; results.csv: " << in.row_force_N << " N, " << in.row_area_m2 / (mm * mm) << " mm^2, "
-            << in.row_peak_pressure_Pa / MPa << " MPa\n  kneesim's centre of pressure (Q) (" << in.ks_cop_Q_m.x() / mm << ", "
+            << in.row_peak_pressure_Pa / MPa << " MPa\n  kneesim's centre of pressure (Q) ("
+            << in.ks_cop_Q_m.x() / mm << ", "
             << in.ks_cop_Q_m.y() / mm << ", " << in.ks_cop_Q_m.z() / mm << ") mm, "
             << std::hypot(in.ks_cop_Q_m.x(), in.ks_cop_Q_m.y()) / mm << " mm off the axis; pressed nodes over x "
             << in.ks_pressed_min_Q_m.x() / mm << " .. " << in.ks_pressed_max_Q_m.x() / mm << " mm, y "

@@ -192,8 +192,8 @@ ContactBlockLayout AppendContactBlock(CalculixDeck* deck, const HeightField& com
   // initial gap is below the femur's descent from kneesim's pose can touch
   // (0.02-0.07 mm measured); kContactGap is three times the largest.
   constexpr double kContactGap = 0.2e-3, kContactReach = 25e-3;
-  std::array<double, 4> fine = ContactExtent(compliant, rigid, o.smoothing_m, cx, cy, kContactReach, kContactGap, t.side,
-                                             t.midline_x_m);
+  std::array<double, 4> fine =
+      ContactExtent(compliant, rigid, o.smoothing_m, cx, cy, kContactReach, kContactGap, t.side, t.midline_x_m);
   for (double& f : fine) f = std::max(f + 1 * mm, 1.25 * r + 1 * mm);
   // The block: the fine zone plus the margin around the centre of pressure, cut
   // at the compliant surface's edge and short of the midline.

@@ -42,7 +42,8 @@ PatellofemoralPoseInput MakePatellofemoralPoseInput(const ImplantDescription& im
   auto at = [&](const std::string& column) { return table.rows.at(row)[table.FindColumn(column)]; };
   const double mm = units::kMillimetre;
   if (parameters.patella.kind != PatellaKind::kResurfaced)
-    throw InputError(src, "patella.kind", "the FE deck models the implant's own button only (patella.kind = resurfaced)");
+    throw InputError(src, "patella.kind",
+                     "the FE deck models the implant's own button only (patella.kind = resurfaced)");
   if (parameters.contact.law.kind == ContactLawKind::kAugmentedLagrangian)
     throw InputError(src, "contact.law",
                      "is augmented-lagrangian (rigid polyethylene); the FE reference checks the compliant laws");
@@ -110,7 +111,8 @@ PatellofemoralPoseInput MakePatellofemoralPoseInput(const ImplantDescription& im
     const Vector3 q = X_QP * pair.node_positions_B()[static_cast<std::size_t>(i)];
     in.ks_pressed_min_Q_m = in.ks_pressed_min_Q_m.cwiseMin(q.head<2>());
     in.ks_pressed_max_Q_m = in.ks_pressed_max_Q_m.cwiseMax(q.head<2>());
-    const double f = state.results.pressure[static_cast<std::size_t>(i)] * pair.node_areas()[static_cast<std::size_t>(i)];
+    const std::size_t n = static_cast<std::size_t>(i);
+    const double f = state.results.pressure[n] * pair.node_areas()[n];
     const int side = q.x() < 0 ? 0 : 1;
     in.ks_side_force_N[side] += f;
     in.ks_side_force_Q_N[side] += R_QW * state.results.force_B_W[static_cast<std::size_t>(i)];
@@ -137,7 +139,8 @@ PatellofemoralPoseInput MakePatellofemoralPoseInput(const ImplantDescription& im
 CalculixDeck BuildPatellofemoralDeck(const PatellofemoralPoseInput& in, const KneePoseOptions& o,
                                      PatellofemoralLayout* layout) {
   const char* src = "BuildPatellofemoralDeck";
-  if (!(o.element_size_m > 0)) throw InputError(src, "element_size_m", "must be positive, got " + Str(o.element_size_m));
+  if (!(o.element_size_m > 0))
+    throw InputError(src, "element_size_m", "must be positive, got " + Str(o.element_size_m));
   if (!(o.margin_m > 0)) throw InputError(src, "margin_m", "must be positive, got " + Str(o.margin_m));
   if (!(o.penalty_Pa_per_m > 0)) throw InputError(src, "penalty_Pa_per_m", "must be positive");
   if (o.yield_stress_Pa < 0 || !(o.hardening_modulus_Pa >= 0) || o.plastic_increments < 1)

@@ -109,7 +109,8 @@ struct ContactBlockLayout {
   std::vector<std::size_t> base_nodes;               ///< the block's base (to fix)
   std::vector<std::size_t> cap_nodes;                ///< every cap node
   double thickness_m = 0;                            ///< the block's height at the centre
-  Eigen::Isometry3d X_deck_block = Eigen::Isometry3d::Identity();  ///< the spec's; cap_rectangle is in the block's frame
+  /// The spec's; cap_rectangle is in the block's frame.
+  Eigen::Isometry3d X_deck_block = Eigen::Isometry3d::Identity();
 };
 
 /// Appends the block (elements `block_set`, material PE, top surface `slave`), its
