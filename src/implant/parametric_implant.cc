@@ -523,26 +523,31 @@ void ValidateParameters(const ParametricImplantParameters& p) {
          "the insert must span the dwell points (posterior edge < 0 < anterior edge)");
 }
 
-ImplantDescription GenerateParametricImplant(const ParametricImplantParameters& p) {
-  ValidateParameters(p);
-  const double mm = kMillimetre;
-  const double edge = p.resolution_mm * mm;
-  const double body_edge = std::max(p.body_resolution_mm, p.resolution_mm) * mm;
-  const double Rd = p.femur_distal_radius_mm * mm;
-  const double c = p.insert_conformity_ratio;
-  const Vector3 C(0.0, 0.0, Rd);  // the femur's lowest points sit on the dwell points
+namespace {
 
-  ImplantDescription implant;
-  implant.name = p.name;
-  implant.source = "built-in";
-
-  // ---- Femoral component ---------------------------------------------------
-  const SagittalCurve gamma(p, C);
-  // Dome sphere radius from its base radius a and height h: R = (a^2 + h^2) / 2h.
-  const double dome_a = 0.5 * p.patella_dome_diameter_mm * mm;
-  const double dome_h = p.patella_dome_height_mm * mm;
-  const double Rs = (dome_a * dome_a + dome_h * dome_h) / (2 * dome_h);
+// What the parts share: the resolutions, the femur's sagittal curve and frontal shape
+// about C, and the dome's sphere.
+struct ParametricGeometry {
+  explicit ParametricGeometry(const ParametricImplantParameters& p);
+  double edge, body_edge;  ///< m: articular and body mesh resolutions
+  double Rd;               ///< m: distal sagittal radius
+  Vector3 C;               ///< the femur's lowest points sit on the dwell points
+  SagittalCurve gamma;
+  double dome_a, dome_h, Rs;  ///< m: dome base radius, height, sphere radius
   FemurShape shape;
+};
+
+ParametricGeometry::ParametricGeometry(const ParametricImplantParameters& p)
+    : edge(p.resolution_mm * kMillimetre),
+      body_edge(std::max(p.body_resolution_mm, p.resolution_mm) * kMillimetre),
+      Rd(p.femur_distal_radius_mm * kMillimetre),
+      C(0.0, 0.0, Rd),
+      gamma(p, C),
+      dome_a(0.5 * p.patella_dome_diameter_mm * kMillimetre),
+      dome_h(p.patella_dome_height_mm * kMillimetre),
+      // Dome sphere radius from its base radius a and height h: R = (a^2 + h^2) / 2h.
+      Rs((dome_a * dome_a + dome_h * dome_h) / (2 * dome_h)) {
+  const double mm = kMillimetre;
   shape.Rf = p.femur_frontal_radius_mm * mm;
   shape.xc = 0.5 * p.condyle_distance_mm * mm;
   shape.notch = p.femur_notch_depth_mm * mm;
@@ -555,8 +560,14 @@ ImplantDescription GenerateParametricImplant(const ParametricImplantParameters& 
   shape.half_width = 0.5 * p.femur_width_mm * mm;
   shape.blend_s0 = gamma.ArcLengthAt(p.trochlear_blend_start_deg * kDegree);
   shape.blend_s1 = gamma.ArcLengthAt(p.trochlear_blend_end_deg * kDegree);
-  const double t_femur = p.femur_thickness_mm * mm;
+}
 
+// The femoral component: the articular patch (all but the condylar notch) and the
+// closed shell of the component's thickness.
+ImplantPart MakeFemoralComponent(const ParametricImplantParameters& p, const ParametricGeometry& g) {
+  const double t_femur = p.femur_thickness_mm * kMillimetre;
+  const SagittalCurve& gamma = g.gamma;
+  const FemurShape& shape = g.shape;
   const SurfaceFn femur_outer = [&](double s, double x) -> Vector3 {
     return Vector3(x, 0, 0) + gamma.Point(s) + shape.Height(s, x) * gamma.Normal(s);
   };
@@ -566,35 +577,39 @@ ImplantDescription GenerateParametricImplant(const ParametricImplantParameters& 
   // u = s (posterior to anterior), v = x: dP/ds x dP/dx is outward.
   const double L = gamma.length();
   const double W2 = shape.half_width;
-  {
-    const Lattice fine = MakeLattice(femur_outer, 0.0, L, -W2, W2, edge);
-    TriangleMesh outer = EvaluateLattice(fine, femur_outer, false);
-    // The articular patch: everything but the intercondylar notch of the condylar part.
-    TriangleMesh patch;
-    patch.vertices = outer.vertices;
-    for (const auto& t : outer.triangles) {
-      bool all_notch = true;
-      for (int k = 0; k < 3; ++k) {
-        const auto& uv = fine.uv[t[k]];
-        all_notch = all_notch && shape.Blend(uv.x()) < 0.5 && shape.InNotch(uv.y());
-      }
-      if (!all_notch) patch.triangles.push_back(t);
+  const Lattice fine = MakeLattice(femur_outer, 0.0, L, -W2, W2, g.edge);
+  TriangleMesh outer = EvaluateLattice(fine, femur_outer, false);
+  TriangleMesh patch;
+  patch.vertices = outer.vertices;
+  for (const auto& t : outer.triangles) {
+    bool all_notch = true;
+    for (int k = 0; k < 3; ++k) {
+      const auto& uv = fine.uv[t[k]];
+      all_notch = all_notch && shape.Blend(uv.x()) < 0.5 && shape.InNotch(uv.y());
     }
-    implant.femoral_component.name = "femoral_component";
-    implant.femoral_component.contact_surface_G = Compact(patch);
-    const Lattice coarse = MakeLattice(femur_outer, 0.0, L, -W2, W2, body_edge);
-    implant.femoral_component.body_G = ClosedShell(coarse, femur_outer, femur_inner, false);
+    if (!all_notch) patch.triangles.push_back(t);
   }
+  ImplantPart part;
+  part.name = "femoral_component";
+  part.contact_surface_G = Compact(patch);
+  const Lattice coarse = MakeLattice(femur_outer, 0.0, L, -W2, W2, g.body_edge);
+  part.body_G = ClosedShell(coarse, femur_outer, femur_inner, false);
+  return part;
+}
 
-  // ---- Tibial insert ---------------------------------------------------------
-  const double Ris = Rd / c;
-  const double Rif = shape.Rf / c;
+// The tibial insert: two dishes conforming to the condyles by the conformity ratio,
+// over a flat base at the minimum thickness.
+ImplantPart MakeTibialInsert(const ParametricImplantParameters& p, const ParametricGeometry& g) {
+  const double mm = kMillimetre;
+  const double c = p.insert_conformity_ratio;
+  const double Ris = g.Rd / c;
+  const double Rif = g.shape.Rf / c;
   const double emin = p.insert_eminence_height_mm * mm;
   const double Wi2 = 0.5 * p.insert_width_mm * mm;
   const double y_post = p.insert_posterior_edge_mm * mm;
   const double y_ant = p.insert_anterior_edge_mm * mm;
   const double t_insert = p.insert_min_thickness_mm * mm;
-  const double xc = shape.xc;
+  const double xc = g.shape.xc;
   // Frontal rise of the dish from the dwell level; the sagittal dish is a circle of
   // radius Ris about an x axis through (0, 0, Ris) shrunk by that rise (a torus).
   const auto insert_top = [=](double x, double y) -> Vector3 {
@@ -605,30 +620,53 @@ ImplantDescription GenerateParametricImplant(const ParametricImplantParameters& 
     return Vector3(x, y, Ris - std::sqrt(rho * rho - y * y));
   };
   const SurfaceFn insert_bottom = [=](double x, double y) { return Vector3(x, y, -t_insert); };
-  {
-    // u = x, v = y: dP/du x dP/dv = x x y = +z, upward.
-    const Lattice fine = MakeLattice(insert_top, -Wi2, Wi2, y_post, y_ant, edge);
-    implant.tibial_insert.name = "tibial_insert";
-    implant.tibial_insert.contact_surface_G = EvaluateLattice(fine, insert_top, false);
-    const Lattice coarse = MakeLattice(insert_top, -Wi2, Wi2, y_post, y_ant, body_edge);
-    implant.tibial_insert.body_G = ClosedShell(coarse, insert_top, insert_bottom, false);
-  }
+  // u = x, v = y: dP/du x dP/dv = x x y = +z, upward.
+  ImplantPart part;
+  part.name = "tibial_insert";
+  const Lattice fine = MakeLattice(insert_top, -Wi2, Wi2, y_post, y_ant, g.edge);
+  part.contact_surface_G = EvaluateLattice(fine, insert_top, false);
+  const Lattice coarse = MakeLattice(insert_top, -Wi2, Wi2, y_post, y_ant, g.body_edge);
+  part.body_G = ClosedShell(coarse, insert_top, insert_bottom, false);
+  return part;
+}
 
-  // ---- Patella -----------------------------------------------------------------
-  // The dome sphere centre S lies on the groove's axis (full congruency) at the chosen
-  // height, touching the groove bottom: S_y = groove bottom + Rs.
-  const double groove_bottom_y = gamma.flange_y() - shape.Dg;
-  const Vector3 S(shape.xg, groove_bottom_y + Rs, C.z() + p.patella_contact_height_mm * mm);
-  if (!(S.z() - gamma.flange_start_z() > 0)) {
+// Where the patella sits: the dome's sphere centre S and the bone's planes (y).
+struct PatellaPlacement {
+  Vector3 S;
+  double theta_max = 0.0;  ///< the dome's half angle at S, rad
+  double apex_y = 0.0, base_y = 0.0, anterior_y = 0.0;  ///< m
+  double half_length = 0.0, half_width = 0.0;           ///< m, the bone's outline
+};
+
+// The dome sphere centre S lies on the groove's axis (full congruency) at the chosen
+// height, touching the groove bottom: S_y = groove bottom + Rs.
+PatellaPlacement PlacePatella(const ParametricImplantParameters& p, const ParametricGeometry& g) {
+  const double mm = kMillimetre;
+  PatellaPlacement pp;
+  const double groove_bottom_y = g.gamma.flange_y() - g.shape.Dg;
+  pp.S = Vector3(g.shape.xg, groove_bottom_y + g.Rs, g.C.z() + p.patella_contact_height_mm * mm);
+  if (!(pp.S.z() - g.gamma.flange_start_z() > 0)) {
     throw InputError("parametric implant", "patella_contact_height_mm",
                      "the dome must touch the straight anterior flange (raise it)");
   }
-  const double theta_max = std::asin(dome_a / Rs);
+  pp.theta_max = std::asin(g.dome_a / g.Rs);
+  pp.apex_y = pp.S.y() - g.Rs;
+  pp.base_y = pp.S.y() - g.Rs * std::cos(pp.theta_max);
+  pp.anterior_y = pp.apex_y + p.patella_thickness_mm * mm;
+  pp.half_length = 0.5 * p.patella_length_mm * mm;
+  pp.half_width = 0.5 * p.patella_width_mm * mm;
+  return pp;
+}
+
+// The button: a spherical cap (apex toward -y) and its body, the cap closed by its
+// flat base.
+ImplantPart MakePatellarButton(const ParametricGeometry& g, const PatellaPlacement& pp) {
+  const Vector3& S = pp.S;
+  const double Rs = g.Rs, theta_max = pp.theta_max;
   // Cap: apex toward -y; e1 = x, e2 = z, e3 = -y (right-handed).
   const auto cap_rings = [&](double target, double safety) {
     std::vector<std::vector<Vector3>> rings;
-    const int K =
-        std::max(2, int(std::ceil(Rs * theta_max / (safety * target * std::sqrt(3.0) / 2))));
+    const int K = std::max(2, int(std::ceil(Rs * theta_max / (safety * target * std::sqrt(3.0) / 2))));
     for (int k = 0; k <= K; ++k) {
       const double th = theta_max * k / K;
       const double r = Rs * std::sin(th);
@@ -636,94 +674,95 @@ ImplantDescription GenerateParametricImplant(const ParametricImplantParameters& 
       std::vector<Vector3> ring;
       for (int i = 0; i < n; ++i) {
         const double ph = 2 * kPi * i / n;
-        ring.push_back(S + Rs * (std::sin(th) * (std::cos(ph) * Vector3::UnitX() +
-                                                 std::sin(ph) * Vector3::UnitZ()) -
+        ring.push_back(S + Rs * (std::sin(th) * (std::cos(ph) * Vector3::UnitX() + std::sin(ph) * Vector3::UnitZ()) -
                                  std::cos(th) * Vector3::UnitY()));
       }
       rings.push_back(ring);
     }
     return rings;
   };
-  {
-    implant.patellar_button.name = "patellar_button";
-    // Shrink the spacing until the longest edge is within the resolution.
-    double safety = 0.9;
-    for (int attempt = 0; attempt < 6; ++attempt) {
-      TriangleMesh cap = RingStack(cap_rings(edge, safety));
-      const double longest = MaxEdgeLength(cap.vertices, cap.triangles);
-      implant.patellar_button.contact_surface_G = std::move(cap);
-      if (longest <= edge) break;
-      safety *= 0.98 * edge / longest;
-    }
-    // Body: cap, then the flat base disk from the rim in to its centre.
-    std::vector<std::vector<Vector3>> rings = cap_rings(body_edge, 0.9);
-    const std::vector<Vector3> rim = rings.back();
-    const Vector3 base_centre = S - Rs * std::cos(theta_max) * Vector3::UnitY();
-    const int D = std::max(1, int(std::ceil(dome_a / body_edge)));
-    for (int k = D - 1; k >= 0; --k) {
-      const double f = double(k) / D;
-      const int n = k == 0 ? 1 : std::max(6, int(std::ceil(2 * kPi * dome_a * f / (0.9 * body_edge))));
-      std::vector<Vector3> ring;
-      for (int i = 0; i < n; ++i) {
-        const double ph = 2 * kPi * i / n;
-        ring.push_back(base_centre + dome_a * f * (std::cos(ph) * Vector3::UnitX() +
-                                                   std::sin(ph) * Vector3::UnitZ()));
-      }
-      rings.push_back(ring);
-    }
-    implant.patellar_button.body_G = RingStack(rings);
+  ImplantPart part;
+  part.name = "patellar_button";
+  // Shrink the spacing until the longest edge is within the resolution.
+  double safety = 0.9;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    TriangleMesh cap = RingStack(cap_rings(g.edge, safety));
+    const double longest = MaxEdgeLength(cap.vertices, cap.triangles);
+    part.contact_surface_G = std::move(cap);
+    if (longest <= g.edge) break;
+    safety *= 0.98 * g.edge / longest;
   }
-  const double apex_y = S.y() - Rs;
-  const double base_y = S.y() - Rs * std::cos(theta_max);
-  const double anterior_y = apex_y + p.patella_thickness_mm * mm;
-  const double half_length = 0.5 * p.patella_length_mm * mm;
-  const double half_width = 0.5 * p.patella_width_mm * mm;
-  {
-    // Elliptic slab from the dome's base plane to the anterior surface.
-    const auto ellipse = [&](double f, double y, double target) {
-      const double perimeter = 2 * kPi * std::sqrt(0.5 * (half_length * half_length +
-                                                           half_width * half_width)) * f;
-      const int n = f == 0 ? 1 : std::max(8, int(std::ceil(perimeter / (0.9 * target))));
-      std::vector<Vector3> ring;
-      for (int i = 0; i < n; ++i) {
-        const double ph = 2 * kPi * i / n;
-        ring.push_back(Vector3(S.x() + f * half_width * std::cos(ph), y,
-                               S.z() + f * half_length * std::sin(ph)));
-      }
-      return ring;
-    };
-    std::vector<std::vector<Vector3>> rings;
-    const int D = std::max(1, int(std::ceil(half_width / body_edge)));
-    for (int k = 0; k <= D; ++k) rings.push_back(ellipse(double(k) / D, base_y, body_edge));
-    for (int k = D; k >= 0; --k) rings.push_back(ellipse(double(k) / D, anterior_y, body_edge));
-    implant.patella_bone.name = "patella_bone";
-    implant.patella_bone.body_G = RingStack(rings);
-    // Display only: the bone's contact surface is its whole body.
-    implant.patella_bone.contact_surface_G = implant.patella_bone.body_G;
+  // Body: cap, then the flat base disk from the rim in to its centre.
+  std::vector<std::vector<Vector3>> rings = cap_rings(g.body_edge, 0.9);
+  const Vector3 base_centre = S - Rs * std::cos(theta_max) * Vector3::UnitY();
+  const int D = std::max(1, int(std::ceil(g.dome_a / g.body_edge)));
+  for (int k = D - 1; k >= 0; --k) {
+    const double f = double(k) / D;
+    const int n = k == 0 ? 1 : std::max(6, int(std::ceil(2 * kPi * g.dome_a * f / (0.9 * g.body_edge))));
+    std::vector<Vector3> ring;
+    for (int i = 0; i < n; ++i) {
+      const double ph = 2 * kPi * i / n;
+      ring.push_back(base_centre + g.dome_a * f * (std::cos(ph) * Vector3::UnitX() + std::sin(ph) * Vector3::UnitZ()));
+    }
+    rings.push_back(ring);
   }
+  part.body_G = RingStack(rings);
+  return part;
+}
 
-  // ---- Landmarks -----------------------------------------------------------------
-  ImplantLandmarks& l = implant.landmarks;
-  l.p_GC = C;
+// The patella bone (display only): an elliptic slab from the dome's base plane to the
+// anterior surface.
+ImplantPart MakePatellaBone(const ParametricGeometry& g, const PatellaPlacement& pp) {
+  const auto ellipse = [&](double f, double y, double target) {
+    const double perimeter =
+        2 * kPi * std::sqrt(0.5 * (pp.half_length * pp.half_length + pp.half_width * pp.half_width)) * f;
+    const int n = f == 0 ? 1 : std::max(8, int(std::ceil(perimeter / (0.9 * target))));
+    std::vector<Vector3> ring;
+    for (int i = 0; i < n; ++i) {
+      const double ph = 2 * kPi * i / n;
+      ring.push_back(
+          Vector3(pp.S.x() + f * pp.half_width * std::cos(ph), y, pp.S.z() + f * pp.half_length * std::sin(ph)));
+    }
+    return ring;
+  };
+  std::vector<std::vector<Vector3>> rings;
+  const int D = std::max(1, int(std::ceil(pp.half_width / g.body_edge)));
+  for (int k = 0; k <= D; ++k) rings.push_back(ellipse(double(k) / D, pp.base_y, g.body_edge));
+  for (int k = D; k >= 0; --k) rings.push_back(ellipse(double(k) / D, pp.anterior_y, g.body_edge));
+  ImplantPart part;
+  part.name = "patella_bone";
+  part.body_G = RingStack(rings);
+  // Display only: the bone's contact surface is its whole body.
+  part.contact_surface_G = part.body_G;
+  return part;
+}
+
+// The soft tissues' attachments, the dwell points, C and the patella's centre.
+ImplantLandmarks PlaceLandmarks(const ParametricImplantParameters& p, const ParametricGeometry& g,
+                                const PatellaPlacement& pp) {
+  const double mm = kMillimetre;
+  const double xc = g.shape.xc, W2 = g.shape.half_width;
+  const double Wi2 = 0.5 * p.insert_width_mm * mm;
+  const Vector3& S = pp.S;
+  ImplantLandmarks l;
+  l.p_GC = g.C;
   l.dwell_point_medial_G = Vector3(-xc, 0, 0);
   l.dwell_point_lateral_G = Vector3(xc, 0, 0);
-  l.femoral_epicondyle_medial_G = C + Vector3(-(W2 + p.epicondyle_outset_mm * mm), 0, 0);
-  l.femoral_epicondyle_lateral_G =
-      C + Vector3(W2 + p.epicondyle_outset_mm * mm, -p.lateral_epicondyle_posterior_mm * mm,
-                  p.lateral_epicondyle_proximal_mm * mm);
+  l.femoral_epicondyle_medial_G = g.C + Vector3(-(W2 + p.epicondyle_outset_mm * mm), 0, 0);
+  l.femoral_epicondyle_lateral_G = g.C + Vector3(W2 + p.epicondyle_outset_mm * mm, -p.lateral_epicondyle_posterior_mm * mm,
+                                                 p.lateral_epicondyle_proximal_mm * mm);
   // MCL on the medial tibial metaphysis at the insert's medial edge; LCL on the
   // fibular head just outside the insert's lateral edge, posterior.
-  l.tibial_mcl_attachment_G = SolveBelow(
-      l.femoral_epicondyle_medial_G, -Wi2 - l.femoral_epicondyle_medial_G.x(),
-      p.mcl_tibial_anterior_mm * mm, p.mcl_length_mm * mm, "mcl_length_mm");
+  l.tibial_mcl_attachment_G = SolveBelow(l.femoral_epicondyle_medial_G, -Wi2 - l.femoral_epicondyle_medial_G.x(),
+                                         p.mcl_tibial_anterior_mm * mm, p.mcl_length_mm * mm, "mcl_length_mm");
   l.tibial_lcl_attachment_G =
       SolveBelow(l.femoral_epicondyle_lateral_G, Wi2 + 2 * mm - l.femoral_epicondyle_lateral_G.x(),
-                 -p.lcl_fibular_posterior_mm * mm - l.femoral_epicondyle_lateral_G.y(),
-                 p.lcl_length_mm * mm, "lcl_length_mm");
+                 -p.lcl_fibular_posterior_mm * mm - l.femoral_epicondyle_lateral_G.y(), p.lcl_length_mm * mm,
+                 "lcl_length_mm");
   const double spread2 = 0.5 * p.tendon_attachment_spread_mm * mm;
-  const double bone_mid_y = 0.5 * (base_y + anterior_y);
-  const double pole_dz = half_length * std::sqrt(std::max(0.0, 1 - std::pow(spread2 / half_width, 2)));
-  l.patella_centre_G = Vector3(S.x(), 0.5 * (apex_y + anterior_y), S.z());
+  const double bone_mid_y = 0.5 * (pp.base_y + pp.anterior_y);
+  const double pole_dz = pp.half_length * std::sqrt(std::max(0.0, 1 - std::pow(spread2 / pp.half_width, 2)));
+  l.patella_centre_G = Vector3(S.x(), 0.5 * (pp.apex_y + pp.anterior_y), S.z());
   l.patella_distal_pole.medial_G = Vector3(S.x() - spread2, bone_mid_y, S.z() - pole_dz);
   l.patella_distal_pole.lateral_G = Vector3(S.x() + spread2, bone_mid_y, S.z() - pole_dz);
   l.patella_proximal_pole.medial_G = Vector3(S.x() - spread2, bone_mid_y, S.z() + pole_dz);
@@ -732,18 +771,31 @@ ImplantDescription GenerateParametricImplant(const ParametricImplantParameters& 
   for (int side = 0; side < 2; ++side) {
     const Vector3& pole = side == 0 ? l.patella_distal_pole.medial_G : l.patella_distal_pole.lateral_G;
     Vector3& tt = side == 0 ? l.tibial_tuberosity.medial_G : l.tibial_tuberosity.lateral_G;
-    tt = SolveBelow(pole, p.tuberosity_lateral_offset_mm * mm,
-                    -p.tuberosity_posterior_offset_mm * mm, tendon_length,
+    tt = SolveBelow(pole, p.tuberosity_lateral_offset_mm * mm, -p.tuberosity_posterior_offset_mm * mm, tendon_length,
                     "patellar_tendon_length_ratio");
   }
-  const Vector3 quad_dir =
-      Vector3(std::tan(p.quadriceps_lateral_angle_deg * kDegree),
-              -std::tan(p.quadriceps_posterior_angle_deg * kDegree), 1.0)
-          .normalized();
-  l.quadriceps_origin.medial_G =
-      l.patella_proximal_pole.medial_G + p.quadriceps_origin_distance_mm * mm * quad_dir;
-  l.quadriceps_origin.lateral_G =
-      l.patella_proximal_pole.lateral_G + p.quadriceps_origin_distance_mm * mm * quad_dir;
+  const Vector3 quad_dir = Vector3(std::tan(p.quadriceps_lateral_angle_deg * kDegree),
+                                   -std::tan(p.quadriceps_posterior_angle_deg * kDegree), 1.0)
+                               .normalized();
+  l.quadriceps_origin.medial_G = l.patella_proximal_pole.medial_G + p.quadriceps_origin_distance_mm * mm * quad_dir;
+  l.quadriceps_origin.lateral_G = l.patella_proximal_pole.lateral_G + p.quadriceps_origin_distance_mm * mm * quad_dir;
+  return l;
+}
+
+}  // namespace
+
+ImplantDescription GenerateParametricImplant(const ParametricImplantParameters& p) {
+  ValidateParameters(p);
+  const ParametricGeometry g(p);
+  ImplantDescription implant;
+  implant.name = p.name;
+  implant.source = "built-in";
+  implant.femoral_component = MakeFemoralComponent(p, g);
+  implant.tibial_insert = MakeTibialInsert(p, g);
+  const PatellaPlacement patella = PlacePatella(p, g);
+  implant.patellar_button = MakePatellarButton(g, patella);
+  implant.patella_bone = MakePatellaBone(g, patella);
+  implant.landmarks = PlaceLandmarks(p, g, patella);
   return implant;
 }
 

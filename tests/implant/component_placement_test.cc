@@ -118,13 +118,18 @@ TEST_CASE("A placement that pushes the femoral component into the insert is refu
   CHECK_FALSE(std::filesystem::exists(out / "results.csv"));
 }
 
-TEST_CASE("The patella follows a laterally moved femoral component in flexion") {
-  // 2 mm lateral: the trochlea moves with the component, and the patella, held in it by
-  // the quadriceps and tendon, moves laterally with it (less than the whole 2 mm: the
-  // tendons' attachments stay).
+TEST_CASE("The patella follows lateralized components in flexion") {
+  // Femoral component and insert 0.8 mm lateral on their bones (the femoral component
+  // alone would press its condyles into the conforming dishes; at 2 mm the trochlea
+  // would press 1.05 mm into the dome at the reference pose: both refused, as the
+  // free parts' start is not re-seated). The trochlea moves with the component, and
+  // the patella, held in it by the quadriceps and the tendon, moves laterally with it,
+  // by less than the whole 0.8 mm because the tendons' attachments stay on the bones,
+  // and by more than a quarter of it because the groove holds it.
   const auto dir = test::ProcessTempDir("kneesim-placement-");
   KneeParameters moved;
-  SetParameter(&moved, "placement.femoral_component.translation_x_mm", "2", "test");
+  SetParameter(&moved, "placement.femoral_component.translation_x_mm", "0.8", "test");
+  SetParameter(&moved, "placement.insert.ml_offset_mm", "0.8", "test");
   const RunOutcome a = RunSimulation(ShortKneeBend(dir / "given", 200, KneeParameters{}));
   const RunOutcome b = RunSimulation(ShortKneeBend(dir / "moved", 200, moved));
   REQUIRE(a.complete);
@@ -134,8 +139,8 @@ TEST_CASE("The patella follows a laterally moved femoral component in flexion") 
   const std::size_t last = ta.rows.size() - 1;
   REQUIRE(ta.rows[last][flexion] > 60.0);
   const double shift_mm = tb.rows[last][x] - ta.rows[last][x];
-  CHECK(shift_mm > 0.5);
-  CHECK(shift_mm < 2.0 + 1e-6);
+  CHECK(shift_mm > 0.25 * 0.8);
+  CHECK(shift_mm < 0.8);
 }
 
 }  // namespace
