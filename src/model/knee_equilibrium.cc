@@ -67,11 +67,11 @@ void KneeEquilibrium::CalcScales(Eigen::VectorXd* u_scale, Eigen::VectorXd* f_sc
 void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, KneeForces* forces) {
   stiffness_u_.resize(0);  // the workspace no longer belongs to an earlier point
   const KneeConfiguration q = ConfigurationOf(u);
-  const RigidTransform X_GF =
-      MakeRigidTransform(KneeModel::CalcFemurRotation(q.flexion, q.phi, q.psi), model_.p_GC());
-  const RigidTransform X_GI = MakeRigidTransform(Matrix3::Identity(), q.p_GI);
-  const RigidTransform& X_GP = q.X_GP;
-  const Vector3 o_F = X_GF.translation(), o_I = X_GI.translation(), o_P = X_GP.translation();
+  BodyPoses b;
+  b.X_GF = MakeRigidTransform(KneeModel::CalcFemurRotation(q.flexion, q.phi, q.psi), model_.p_GC());
+  b.X_GI = MakeRigidTransform(Matrix3::Identity(), q.p_GI);
+  b.X_GP = q.X_GP;
+  b.o_F = b.X_GF.translation(), b.o_I = b.X_GI.translation(), b.o_P = b.X_GP.translation();
 
   wrench_.setZero();
   if (with_stiffness) {
@@ -79,32 +79,42 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
     dW_dTq_.setZero();
     d_tendon_tension_.setZero();
   }
+  AddContacts(b, with_stiffness, forces);
+  AddPatellarTendon(b, with_stiffness, forces);
+  AddQuadriceps(b, q.quadriceps_tension, with_stiffness, forces);
+  AddCollaterals(b, with_stiffness, forces);
+  // Ground reaction and residual force on the insert (their point of application
+  // does not matter: the insert's rotations are fixed).
+  wrench_.segment<3>(6 * kInsertBody + 3) += split_.CalcExternalForceOnInsert();
+}
+
+void KneeEquilibrium::AddContacts(const BodyPoses& b, bool with_stiffness, KneeForces* forces) {
   PairWrench pair;
   // Without stiffness at the last evaluation's poses (the forces after a solve, at
   // its last iterate), the contacts are not evaluated again: their state and
   // wrenches are those poses'.
-  const bool contacts_known = !with_stiffness && has_contact_poses_ && X_GF.matrix() == contact_X_GF_.matrix() &&
-                              X_GI.matrix() == contact_X_GI_.matrix() && X_GP.matrix() == contact_X_GP_.matrix();
+  const bool contacts_known = !with_stiffness && has_contact_poses_ && b.X_GF.matrix() == contact_X_GF_.matrix() &&
+                              b.X_GI.matrix() == contact_X_GI_.matrix() && b.X_GP.matrix() == contact_X_GP_.matrix();
 
   // Tibio-femoral contact: master femur, nodes on the insert.
   if (contacts_known) {
     pair.wrench = tibiofemoral_wrench_;
   } else {
     has_contact_poses_ = false;  // until both pairs hold these poses
-    model_.tibiofemoral_contact().Evaluate(X_GF, X_GI, &state_->tibiofemoral, &pair, with_stiffness);
+    model_.tibiofemoral_contact().Evaluate(b.X_GF, b.X_GI, &state_->tibiofemoral, &pair, with_stiffness);
     tibiofemoral_wrench_ = pair.wrench;
   }
   Scatter(kFemur, kInsertBody, pair, with_stiffness, &wrench_, &stiffness_);
   if (forces) {
     forces->f_contact_on_femur = pair.force_on_A();
     forces->m_contact_on_femur_O = -pair.moment_on_B();  // (about O, the insert's origin)
-    forces->tibial_regions = model_.tibiofemoral_contact().Summarise(X_GF, state_->tibiofemoral);
+    forces->tibial_regions = model_.tibiofemoral_contact().Summarise(b.X_GF, state_->tibiofemoral);
   }
 
   // Patello-femoral contact: nodes on the button under the compliant laws, on the
   // femur under the rigid one (KneeModel).
   pair.SetZero();
-  const auto [X_GA_pf, X_GB_pf] = model_.CalcPatellofemoralPoses(X_GF, X_GP);
+  const auto [X_GA_pf, X_GB_pf] = model_.CalcPatellofemoralPoses(b.X_GF, b.X_GP);
   const bool button_nodes = model_.patellofemoral_nodes_on_button();
   if (contacts_known) {
     pair.wrench = patellofemoral_wrench_;
@@ -112,19 +122,22 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
     model_.patellofemoral_contact().Evaluate(X_GA_pf, X_GB_pf, &state_->patellofemoral, &pair, with_stiffness);
     patellofemoral_wrench_ = pair.wrench;
     has_contact_poses_ = true;
-    contact_X_GF_ = X_GF;
-    contact_X_GI_ = X_GI;
-    contact_X_GP_ = X_GP;
+    contact_X_GF_ = b.X_GF;
+    contact_X_GI_ = b.X_GI;
+    contact_X_GP_ = b.X_GP;
   }
   Scatter(button_nodes ? kFemur : kPatella, button_nodes ? kPatella : kFemur, pair, with_stiffness, &wrench_,
           &stiffness_);
   if (forces) {
     forces->patellofemoral = model_.patellofemoral_contact().Summarise(X_GA_pf, state_->patellofemoral)[0];
   }
+}
 
-  // Patellar tendon: springs from the insert (A) to the patella (B). Its equation
-  // sees a slack line with the slope kSlackEquationSlope of its stiffness, so that
-  // Newton always knows how far stretching it is; the forces stay tension-only.
+void KneeEquilibrium::AddPatellarTendon(const BodyPoses& b, bool with_stiffness, KneeForces* forces) {
+  // Springs from the insert (A) to the patella (B). Its equation sees a slack line
+  // with the slope kSlackEquationSlope of its stiffness, so that Newton always knows
+  // how far stretching it is; the forces stay tension-only.
+  PairWrench pair;
   tendon_tension_ = 0.0;
   Vector3 f_tendon_on_insert = Vector3::Zero();
   double tendon_force = 0.0;  // tension-only sum, for the output
@@ -132,8 +145,8 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
     const TissueLine& line = model_.patellar_tendon_lines()[k];
     const TensionSpring& spring = model_.patellar_tendon_springs()[k];
     pair.SetZero();
-    const Vector3 x_A = X_GI * line.p_A, x_B = X_GP * line.p_B;
-    const TensionSpring::Evaluation ev = spring.Apply(o_I, x_A, o_P, x_B, &pair);
+    const Vector3 x_A = b.X_GI * line.p_A, x_B = b.X_GP * line.p_B;
+    const TensionSpring::Evaluation ev = spring.Apply(b.o_I, x_A, b.o_P, x_B, &pair);
     Scatter(kInsertBody, kPatella, pair, with_stiffness, &wrench_, &stiffness_);
     f_tendon_on_insert -= ev.f_B;
     tendon_force += ev.tension;
@@ -148,45 +161,60 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
       tendon_tension_ += slope * (ev.length - spring.reference_length);
       if (with_stiffness) {
         const Vector3 e = (x_B - x_A) / ev.length;
-        d_tendon_tension_.segment<6>(6 * kInsertBody) -= slope * e.transpose() * CalcPointJacobian(x_A, o_I);
-        d_tendon_tension_.segment<6>(6 * kPatella) += slope * e.transpose() * CalcPointJacobian(x_B, o_P);
+        d_tendon_tension_.segment<6>(6 * kInsertBody) -= slope * e.transpose() * CalcPointJacobian(x_A, b.o_I);
+        d_tendon_tension_.segment<6>(6 * kPatella) += slope * e.transpose() * CalcPointJacobian(x_B, b.o_P);
       }
     }
   }
-  if (forces) forces->patellar_tendon_tension = tendon_force;
+  if (forces) {
+    forces->patellar_tendon_tension = tendon_force;
+    forces->f_patellar_tendon_on_insert = f_tendon_on_insert;
+  }
+}
 
-  // Quadriceps: equal shares of T_q pulling the patella (B) toward femur-fixed
-  // origins (A); the reaction acts on the femur.
-  // With the wrap, each line pulls toward its tangent point on the trochlea, and the
-  // femur takes the reaction on that line (origin pull plus wrap pressure).
+void KneeEquilibrium::AddQuadriceps(const BodyPoses& b, double quadriceps_tension, bool with_stiffness,
+                                    KneeForces* forces) {
+  // Equal shares of T_q pulling the patella (B) toward femur-fixed origins (A); the
+  // reaction acts on the femur. With the wrap, each line pulls toward its tangent
+  // point on the trochlea, and the femur takes the reaction on that line (origin pull
+  // plus wrap pressure).
+  PairWrench pair;
   const auto& quads = model_.quadriceps_lines();
-  const double share = q.quadriceps_tension / double(quads.size());
+  const double share = quadriceps_tension / double(quads.size());
   Vector3 f_wrap_on_femur = Vector3::Zero();
   for (std::size_t k = 0; k < quads.size(); ++k) {
     const TissueLine& line = quads[k];
     pair.SetZero();
-    const Vector3 x_A = X_GF * line.p_A, x_B = X_GP * line.p_B;
+    const Vector3 x_A = b.X_GF * line.p_A, x_B = b.X_GP * line.p_B;
     Vector3 df_dT, x_reaction = x_A;
     if (const WrapCylinder* wrap_F = model_.quadriceps_wrap(int(k))) {
       WrappedPath path;
-      df_dT = ApplyWrappedPullingForce(share, wrap_F->Transformed(X_GF), o_F, x_A, o_P, x_B, with_stiffness, &pair,
-                                       &path);
+      df_dT = ApplyWrappedPullingForce(share, wrap_F->Transformed(b.X_GF), b.o_F, x_A, b.o_P, x_B, with_stiffness,
+                                       &pair, &path);
       x_reaction = path.tangent_B;
-      if (forces && path.wrapped) f_wrap_on_femur += share * ((x_B - path.tangent_B).normalized() - (path.tangent_A - x_A).normalized());
+      if (forces && path.wrapped)
+        f_wrap_on_femur += share * ((x_B - path.tangent_B).normalized() - (path.tangent_A - x_A).normalized());
     } else {
-      df_dT = ApplyPullingForce(share, o_F, x_A, o_P, x_B, &pair);
+      df_dT = ApplyPullingForce(share, b.o_F, x_A, b.o_P, x_B, &pair);
     }
     df_dT /= double(quads.size());
     Scatter(kFemur, kPatella, pair, with_stiffness, &wrench_, &stiffness_);
     if (with_stiffness) {
-      dW_dTq_.segment<3>(6 * kPatella) += (x_B - o_P).cross(df_dT);
+      dW_dTq_.segment<3>(6 * kPatella) += (x_B - b.o_P).cross(df_dT);
       dW_dTq_.segment<3>(6 * kPatella + 3) += df_dT;
-      dW_dTq_.segment<3>(6 * kFemur) -= (x_reaction - o_F).cross(df_dT);
+      dW_dTq_.segment<3>(6 * kFemur) -= (x_reaction - b.o_F).cross(df_dT);
       dW_dTq_.segment<3>(6 * kFemur + 3) -= df_dT;
     }
   }
+  if (forces) {
+    forces->quadriceps_tension = quadriceps_tension;
+    forces->f_quadriceps_wrap_on_femur = f_wrap_on_femur;
+  }
+}
 
-  // Collateral ligaments: femur (A) to insert (B).
+void KneeEquilibrium::AddCollaterals(const BodyPoses& b, bool with_stiffness, KneeForces* forces) {
+  // Femur (A) to insert (B); nothing before they are calibrated at the first sample.
+  PairWrench pair;
   Vector3 f_collateral[2];
   double tension[2], length[2];
   const TissueLine* ligaments[2] = {&model_.mcl(), &model_.lcl()};
@@ -196,27 +224,19 @@ void KneeEquilibrium::Evaluate(const Eigen::VectorXd& u, bool with_stiffness, Kn
   for (int k = 0; k < 2; ++k) {
     TensionSpring spring{stiffness[k], reference[k]};
     pair.SetZero();
-    const auto ev = spring.Apply(o_F, X_GF * ligaments[k]->p_A, o_I, X_GI * ligaments[k]->p_B, &pair);
+    const auto ev = spring.Apply(b.o_F, b.X_GF * ligaments[k]->p_A, b.o_I, b.X_GI * ligaments[k]->p_B, &pair);
     if (state_->collaterals_calibrated) Scatter(kFemur, kInsertBody, pair, with_stiffness, &wrench_, &stiffness_);
     f_collateral[k] = state_->collaterals_calibrated ? ev.f_B : Vector3::Zero();
     tension[k] = state_->collaterals_calibrated ? ev.tension : 0.0;
     length[k] = ev.length;
   }
-
-  // Ground reaction and residual force on the insert (their point of application
-  // does not matter: the insert's rotations are fixed).
-  wrench_.segment<3>(6 * kInsertBody + 3) += split_.CalcExternalForceOnInsert();
-
   if (forces) {
-    forces->f_patellar_tendon_on_insert = f_tendon_on_insert;
     forces->mcl_tension = tension[0];
     forces->lcl_tension = tension[1];
     forces->f_mcl_on_insert = f_collateral[0];
     forces->f_lcl_on_insert = f_collateral[1];
     forces->mcl_length = length[0];
     forces->lcl_length = length[1];
-    forces->quadriceps_tension = q.quadriceps_tension;
-    forces->f_quadriceps_wrap_on_femur = f_wrap_on_femur;
   }
 }
 

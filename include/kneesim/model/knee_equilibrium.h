@@ -98,6 +98,17 @@ class KneeEquilibrium : public NonlinearSystem {
   // Evaluates all force elements at u; fills wrench_ (18), stiffness_ (18x18),
   // dW_dTq_ (18), tendon derivative row (18) when with_stiffness.
   void Evaluate(const Eigen::VectorXd& u, bool with_stiffness, KneeForces* forces);
+  // The bodies' poses at one evaluation, and their origins, G.
+  struct BodyPoses {
+    RigidTransform X_GF, X_GI, X_GP;
+    Vector3 o_F, o_I, o_P;
+  };
+  // Evaluate's force elements, each adding its wrench (and stiffness) and filling
+  // its part of `forces` when given.
+  void AddContacts(const BodyPoses& b, bool with_stiffness, KneeForces* forces);
+  void AddPatellarTendon(const BodyPoses& b, bool with_stiffness, KneeForces* forces);
+  void AddQuadriceps(const BodyPoses& b, double quadriceps_tension, bool with_stiffness, KneeForces* forces);
+  void AddCollaterals(const BodyPoses& b, bool with_stiffness, KneeForces* forces);
 
   const KneeModel& model_;
   KneeState* state_;
