@@ -17,10 +17,8 @@ std::filesystem::path DataDir();
 /// $KNEESIM_SHARED_DIR if set, else the build's ../shared.
 std::filesystem::path SharedDir();
 
-/// Resolves --implant: "kneesim-uc-size3|4|5" (committed under meshes/),
-/// "generated:SIZE" (the parametric generator, now), "gc6" (the Grand Challenge 6
-/// implant under the shared folder), or a path to an implant description. Appends
-/// the files it read to `inputs`.
+/// Resolves --implant (kneesim::ResolveImplant, workflow/run_inputs.h) with DataDir()
+/// and SharedDir(). Appends the files it read to `inputs`.
 ImplantDescription ResolveImplant(const std::string& name, std::vector<InputFile>* inputs);
 
 }  // namespace kneesim::app

@@ -1,9 +1,7 @@
 // The options `kneesim run` and `kneesim sweep` share.
 #include "run_options.h"
 
-#include "kneesim/config/configuration.h"
-#include "kneesim/loads/activity_reconstruction.h"
-#include "kneesim/loads/load_series_reader.h"
+#include "kneesim/workflow/run_inputs.h"
 #include "resources.h"
 
 namespace kneesim::app {
@@ -37,35 +35,18 @@ void AddRunOptions(CLI::App* command, const std::shared_ptr<RunOptions>& options
 }
 
 RunRequest BuildRunRequest(const RunOptions& o) {
-  RunRequest request;
-  // Loads: a file, or the shipped reconstruction of an activity.
-  LoadReadOptions read;
-  read.body_weight_N = o.body_weight_N;
-  read.side = ParseKneeSide(o.side, "--side");
-  read.force_acts_on = ParseForceActsOn(o.force_on, "--force-on");
-  std::filesystem::path loads_path;
-  if (!o.loads.empty()) {
-    loads_path = o.loads;
-    request.activity = "file";
-  } else {
-    const Activity activity = ParseActivity(o.activity, "--activity");
-    loads_path = DataDir() / "loads" / ReconstructedFileName(activity);
-    request.activity = ToString(activity);
-  }
-  request.loads = ReadLoadSeries(loads_path, read);
-  request.inputs.push_back({"loads", loads_path.string()});
-
-  request.implant = ResolveImplant(o.implant, &request.inputs);
-
-  if (!o.config.empty()) {
-    ApplyConfigurationFile(o.config, &request.parameters);
-    request.inputs.push_back({"configuration", o.config});
-  }
-  for (const std::string& set : o.sets) ApplyOverride(set, "--set", &request.parameters);
-  request.strict_plausibility = o.strict;
-  request.check_placement = !o.no_placement_check;
-
-  return request;
+  RunInputs in;
+  in.activity = o.activity;
+  in.loads = o.loads;
+  in.load_options.body_weight_N = o.body_weight_N;
+  in.load_options.side = ParseKneeSide(o.side, "--side");
+  in.load_options.force_acts_on = ParseForceActsOn(o.force_on, "--force-on");
+  in.implant = o.implant;
+  in.configuration = o.config;
+  in.overrides = o.sets;
+  in.strict_plausibility = o.strict;
+  in.check_placement = !o.no_placement_check;
+  return ::kneesim::BuildRunRequest(in, {DataDir(), SharedDir()});
 }
 
 }  // namespace kneesim::app

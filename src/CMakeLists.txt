@@ -171,6 +171,7 @@ kneesim_layer(fe
 kneesim_layer(workflow
   SOURCES
     workflow/simulation_run.cc
+    workflow/run_inputs.cc
     workflow/plausibility_check.cc
     workflow/output_folder.cc
     workflow/parameter_sweep.cc

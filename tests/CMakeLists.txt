@@ -169,3 +169,31 @@ set_tests_properties("layers: an upward include fails to build, for want of the 
 add_test(NAME "layers: a downward include builds"
   COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${PROJECT_BINARY_DIR}/layer-include/geometry
           ${CMAKE_CURRENT_SOURCE_DIR}/layers/downward_include.cc)
+
+# The Python module's tests (python/tests/, pytest; label python), one CTest case per
+# file, with the module from the build tree (BUILD/python). The examples (examples/)
+# run in test_examples.py; test_opensim.py reports SKIPPED where `opensim` does not
+# import (.ci/run installs it into BUILD/opensim-venv, docs/python.md).
+if(KNEESIM_PYTHON)
+  set(kneesim_pytest_files test_run.py test_results.py test_errors.py test_convert.py test_sweep.py
+      test_examples.py test_opensim.py)
+  # Tests that run the module in a Python with `opensim` use this interpreter when it
+  # exists (a venv over the system site packages), else the module's own.
+  set(KNEESIM_OPENSIM_PYTHON "${PROJECT_BINARY_DIR}/opensim-venv/bin/python3" CACHE FILEPATH
+      "Python with the opensim package for python/tests/test_opensim.py (skipped when absent)")
+  foreach(file IN LISTS kneesim_pytest_files)
+    get_filename_component(name "${file}" NAME_WE)
+    string(REPLACE "test_" "" name "${name}")
+    set(interpreter "${Python_EXECUTABLE}")
+    if(file STREQUAL "test_opensim.py")
+      # sh -c 'SCRIPT' OPENSIM_PYTHON SYSTEM_PYTHON ARGS...: the first if it exists.
+      set(interpreter sh -c "p=\"$0\"; s=\"$1\"; shift; [ -x \"$p\" ] && exec \"$p\" \"$@\"; exec \"$s\" \"$@\""
+                      "${KNEESIM_OPENSIM_PYTHON}" "${Python_EXECUTABLE}")
+    endif()
+    add_test(NAME python.${name}
+      COMMAND ${interpreter} -m pytest -p no:cacheprovider -q -rs "${PROJECT_SOURCE_DIR}/python/tests/${file}")
+    set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 600
+      SKIP_REGULAR_EXPRESSION "[0-9]+ skipped"
+      ENVIRONMENT "PYTHONPATH=${KNEESIM_PYTHON_BUILD_DIR};KNEESIM_CLI=$<TARGET_FILE:kneesim_cli>;KNEESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};KNEESIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/python-tests;MPLBACKEND=Agg")
+  endforeach()
+endif()
