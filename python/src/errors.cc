@@ -22,9 +22,14 @@ InputErrorParts DescribeInputError(const InputError& error) {
   else if (std::regex_match(where, std::regex(R"([A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)+)")))
     parts.key = where;
   // The library quotes the bad value: "got 'abc'", "unknown patella 'x'"; or "value 5000 out of range".
+  // The message without the "source: location: " prefix InputError composes.
+  std::string prefix = error.source();
+  if (!where.empty()) prefix += (prefix.empty() ? "" : ": ") + where;
+  if (!prefix.empty()) prefix += ": ";
   const std::string text = error.what();
-  const std::string after = text.substr(std::min(text.size(), error.source().size() + where.size()));
-  if (std::regex_search(after, m, std::regex(R"('([^']*)')")))
+  const std::string after = text.substr(std::min(text.size(), prefix.size()));
+  if (std::regex_search(after, m, std::regex(R"(got '([^']*)')")) ||
+      std::regex_search(after, m, std::regex(R"('([^']*)')")))
     parts.value = m[1].str();
   else if (std::regex_search(after, m, std::regex(R"(value (\S+) out of range)")))
     parts.value = m[1].str();
