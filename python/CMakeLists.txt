@@ -11,7 +11,7 @@ target_compile_definitions(_kneesim PRIVATE KNEESIM_SOURCE_DIR="${PROJECT_SOURCE
 set(KNEESIM_PYTHON_BUILD_DIR "${PROJECT_BINARY_DIR}/python" PARENT_SCOPE)
 set_target_properties(_kneesim PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/python/kneesim")
 
-set(kneesim_python_files __init__.py _results.py _sweep.py _convert.py __init__.pyi py.typed)
+set(kneesim_python_files __init__.py _results.py _sweep.py _convert.py _vtp.py __init__.pyi py.typed)
 file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/python/kneesim")
 foreach(f IN LISTS kneesim_python_files)
   file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}/kneesim/${f}" "${PROJECT_BINARY_DIR}/python/kneesim/${f}" SYMBOLIC)

@@ -38,6 +38,7 @@ from ._kneesim import InputError, LoadSeries, NumericalError
 from ._convert import convert
 from ._results import Run, read_results
 from ._sweep import Sweep, sweep
+from ._vtp import read_vtp
 
 __version__: str = _kneesim.__version__
 
@@ -48,7 +49,7 @@ _kneesim.set_package_data_dir(_os.path.join(_os.path.dirname(__file__), "data"))
 __all__ = [
     "InputError", "NumericalError", "LoadSeries", "Model", "Run", "Sweep",
     "activities", "activity", "convert", "data_folders", "default_configuration", "load_series",
-    "parameters", "read_results", "sweep",
+    "parameters", "read_results", "read_vtp", "sweep",
 ]
 
 PathLike = Union[str, "_os.PathLike[str]"]
