@@ -42,8 +42,11 @@ def read_csv_numbers(path):
 
 
 @pytest.fixture(scope="session")
-def scratch():
-    root = pathlib.Path(os.environ.get("KNEESIM_TEST_TMP", "/tmp/kneesim-python-tests")) / str(os.getpid())
+def scratch(request):
+    # One folder per test file (CTest runs one file per case, perhaps in parallel),
+    # emptied at the start and left for inspection.
+    files = sorted({pathlib.Path(str(item.fspath)).stem for item in request.session.items})
+    root = pathlib.Path(os.environ.get("KNEESIM_TEST_TMP", "/tmp/kneesim-python-tests")) / "-".join(files or ["all"])
     if root.exists():
         shutil.rmtree(root)
     root.mkdir(parents=True)
