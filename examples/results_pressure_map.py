@@ -41,14 +41,16 @@ def main(argv=None):
     if not frames:
         raise SystemExit(f"{folder}/vtk has no insert_*.vtp: run with vtk_every (kneesim run --vtk)")
     samples = [int(os.path.basename(f)[len("insert_"):-len(".vtp")]) for f in frames]
-    sample = max(samples, key=lambda s: df["flexion_deg"][s])
+    sample = max(samples, key=lambda s: (df["flexion_deg"][s], s))
     insert = kneesim.read_vtp(os.path.join(folder, "vtk", f"insert_{sample:06d}.vtp"))
     pressure = insert["point_data"]["pressure_MPa"]
     p = insert["points"]
-    # The articular (upper) face seen from above: triangles whose corners all lie in
-    # the top third of the insert's height.
-    top = p[:, 2] > p[:, 2].min() + 2 / 3 * np.ptp(p[:, 2])
-    triangles = insert["triangles"][top[insert["triangles"]].all(axis=1)]
+    # The articular (upper) face seen from above: the triangles facing up (normal
+    # within about 70 deg of +z), not the walls; the base faces down.
+    t = insert["triangles"]
+    normals = np.cross(p[t[:, 1]] - p[t[:, 0]], p[t[:, 2]] - p[t[:, 0]])
+    up = normals[:, 2] > 0.35 * np.linalg.norm(normals, axis=1)
+    triangles = t[up]
     fig, ax = plt.subplots(figsize=(6.5, 4.6), constrained_layout=True)
     shading = ax.tripcolor(mtri.Triangulation(p[:, 0], p[:, 1], triangles), pressure, shading="gouraud",
                            cmap="inferno", vmin=0)

@@ -186,9 +186,8 @@ if(KNEESIM_PYTHON)
     string(REPLACE "test_" "" name "${name}")
     set(interpreter "${Python_EXECUTABLE}")
     if(file STREQUAL "test_opensim.py")
-      # sh -c 'SCRIPT' OPENSIM_PYTHON SYSTEM_PYTHON ARGS...: the first if it exists.
-      set(interpreter sh -c "p=\"$0\"; s=\"$1\"; shift; [ -x \"$p\" ] && exec \"$p\" \"$@\"; exec \"$s\" \"$@\""
-                      "${KNEESIM_OPENSIM_PYTHON}" "${Python_EXECUTABLE}")
+      set(interpreter sh "${PROJECT_SOURCE_DIR}/python/tests/with_python.sh" "${KNEESIM_OPENSIM_PYTHON}"
+                      "${Python_EXECUTABLE}")
     endif()
     add_test(NAME python.${name}
       COMMAND ${interpreter} -m pytest -p no:cacheprovider -q -rs "${PROJECT_SOURCE_DIR}/python/tests/${file}")

@@ -12,7 +12,11 @@ build="${1:-$src/build-asan}"
 jobs="${JOBS:-2}"
 start=$(date +%s)
 
-cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKNEESIM_SANITIZE=ON
+# KNEESIM_PYTHON=OFF: an ASan-instrumented extension cannot be imported by Debian's
+# uninstrumented python3 (the ASan runtime must be loaded first, LD_PRELOAD, which then
+# instruments the interpreter and pytest too, with their own leak reports); the
+# module's code is the library's, which these tests run instrumented.
+cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKNEESIM_SANITIZE=ON -DKNEESIM_PYTHON=OFF
 cmake --build "$build" -j "$jobs"
 built=$(date +%s)
 
