@@ -176,7 +176,7 @@ add_test(NAME "layers: a downward include builds"
 # import (.ci/run installs it into BUILD/opensim-venv, docs/python.md).
 if(KNEESIM_PYTHON)
   set(kneesim_pytest_files test_run.py test_results.py test_errors.py test_convert.py test_sweep.py
-      test_examples.py test_opensim.py)
+      test_examples.py test_install.py test_opensim.py)
   # Tests that run the module in a Python with `opensim` use this interpreter when it
   # exists (a venv over the system site packages), else the module's own.
   set(KNEESIM_OPENSIM_PYTHON "${PROJECT_BINARY_DIR}/opensim-venv/bin/python3" CACHE FILEPATH
@@ -193,6 +193,6 @@ if(KNEESIM_PYTHON)
       COMMAND ${interpreter} -m pytest -p no:cacheprovider -q -rs "${PROJECT_SOURCE_DIR}/python/tests/${file}")
     set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 600
       SKIP_REGULAR_EXPRESSION "[0-9]+ skipped"
-      ENVIRONMENT "PYTHONPATH=${KNEESIM_PYTHON_BUILD_DIR};KNEESIM_CLI=$<TARGET_FILE:kneesim_cli>;KNEESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};KNEESIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/python-tests;MPLBACKEND=Agg")
+      ENVIRONMENT "PYTHONPATH=${KNEESIM_PYTHON_BUILD_DIR};KNEESIM_CLI=$<TARGET_FILE:kneesim_cli>;KNEESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};KNEESIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/python-tests;MPLBACKEND=Agg;KNEESIM_BUILD_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND}")
   endforeach()
 endif()
