@@ -4,7 +4,12 @@
 pybind11_add_module(_kneesim
   src/module.cc
   src/errors.cc
-  src/convert.cc)
+  src/data_folders.cc
+  src/load_series_binding.cc
+  src/model_binding.cc
+  src/results_binding.cc
+  src/sweep_binding.cc
+  src/convert_binding.cc)
 target_link_libraries(_kneesim PRIVATE kneesim::kneesim kneesim_warnings)
 target_compile_definitions(_kneesim PRIVATE KNEESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KNEESIM_DEFAULT_SHARED_DIR="${KNEESIM_SHARED_DIR}")

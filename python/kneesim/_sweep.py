@@ -4,17 +4,23 @@ from __future__ import annotations
 
 import csv
 import json
+import numbers
 import os
 from typing import Any, Mapping, Optional, Sequence, Union
+
+import numpy as np
 
 from . import _kneesim
 
 
 def _value_text(value: Any) -> str:
-    if isinstance(value, bool):
+    """A value as the text the parameter registry parses (NumPy scalars included)."""
+    if isinstance(value, (bool, np.bool_)):
         return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))
     return str(value)
 
 

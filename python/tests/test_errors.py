@@ -81,3 +81,14 @@ def test_a_run_into_someone_elses_folder_is_refused(scratch, short_loads):
         kneesim.Model().run(kneesim.load_series(short_loads).head(3), out=folder, progress=False)
     assert str(folder) in caught.value.file
     assert (folder / "notes.txt").read_text() == "mine"
+
+
+def test_numpy_scalars_are_numbers():
+    import numpy as np
+    model = kneesim.Model(parameters={"patellar_tendon.stiffness_N_per_mm": np.float64(750.5),
+                                      "patellar_tendon.lines": np.int64(3)})
+    assert model.parameters["patellar_tendon.stiffness_N_per_mm"] == "750.5"
+    assert model.parameters["patellar_tendon.lines"] == "3"
+    with pytest.raises(kneesim.InputError) as caught:
+        kneesim.Model(parameters={"patellar_tendon.lines": np.float64(2.5)})
+    assert caught.value.key == "patellar_tendon.lines" and caught.value.value == "2.5"

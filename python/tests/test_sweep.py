@@ -39,7 +39,9 @@ def test_a_four_case_sweep_equals_the_command_lines(scratch, short_loads):
 
 def test_cases_as_dicts_and_bad_keys(scratch, short_loads):
     loads = kneesim.load_series(short_loads).head(4)
-    s = kneesim.sweep(scratch / "dict-sweep", cases=[{"patella.height_offset_mm": 1.5}], loads=loads, workers=1)
+    import numpy as np
+    s = kneesim.sweep(scratch / "dict-sweep", cases=[{"patella.height_offset_mm": np.float64(1.5)}], loads=loads,
+                      workers=1)
     assert s.complete and s.cases[0]["assignments"] == {"patella.height_offset_mm": "1.5"}
     try:
         kneesim.sweep(scratch / "bad-sweep", grid={"no.such_key_mm": [1]}, loads=loads)
