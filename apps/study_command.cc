@@ -23,9 +23,11 @@
 #include "commands.h"
 #include "kneesim/common/error.h"
 #include "kneesim/workflow/output_folder.h"
+#include "kneesim/workflow/run_inputs.h"
 #include "kneesim/workflow/study.h"
 #include "option_checks.h"
 #include "run_options.h"
+#include "resources.h"
 #include "slurm_script.h"
 
 namespace kneesim::app {
@@ -50,17 +52,7 @@ std::string Absolute(const std::string& path) { return fs::absolute(path).lexica
 
 // The base run of the study, read as `kneesim run` reads its options.
 RunRequest BuildBaseRun(const StudyDefinition& study) {
-  RunOptions run;
-  run.activity = study.activity;
-  run.loads = study.loads.string();
-  run.implant = study.implant;
-  run.config = study.config.string();
-  for (const auto& [key, value] : study.parameters) run.sets.push_back(key + "=" + value);
-  if (study.body_weight_N > 0) run.body_weight_N = study.body_weight_N;
-  run.side = study.side;
-  run.force_on = study.force_on;
-  run.strict = study.strict;
-  return BuildRunRequest(run);
+  return BuildStudyRunRequest(study, {DataDir(), SharedDir()});
 }
 
 std::string Format(double v, int precision = 3) {

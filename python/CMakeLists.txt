@@ -9,6 +9,7 @@ pybind11_add_module(_kneesim
   src/model_binding.cc
   src/results_binding.cc
   src/sweep_binding.cc
+  src/study_binding.cc
   src/convert_binding.cc)
 target_link_libraries(_kneesim PRIVATE kneesim::kneesim kneesim_warnings)
 target_compile_definitions(_kneesim PRIVATE KNEESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

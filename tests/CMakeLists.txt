@@ -52,6 +52,7 @@ add_executable(kneesim_tests
   workflow/knee_validation_test.cc
   workflow/resurfacing_study_validation_test.cc
   workflow/simulation_run_test.cc
+  workflow/run_inputs_test.cc
   workflow/plausibility_check_test.cc
   workflow/placement_before_solve_test.cc
   workflow/output_folder_test.cc

@@ -37,7 +37,7 @@ from . import _kneesim
 from ._kneesim import InputError, LoadSeries, NumericalError
 from ._convert import convert
 from ._results import Run, read_results
-from ._sweep import Sweep, sweep
+from ._sweep import Study, Sweep, study, sweep
 from ._vtp import read_vtp
 
 __version__: str = _kneesim.__version__
@@ -49,7 +49,7 @@ _kneesim.set_package_data_dir(_os.path.join(_os.path.dirname(__file__), "data"))
 __all__ = [
     "InputError", "NumericalError", "LoadSeries", "Model", "Run", "Sweep",
     "activities", "activity", "convert", "data_folders", "default_configuration", "load_series",
-    "parameters", "read_results", "read_vtp", "sweep",
+    "parameters", "read_results", "read_vtp", "study", "Study", "sweep",
 ]
 
 PathLike = Union[str, "_os.PathLike[str]"]

@@ -99,3 +99,46 @@ def sweep(out: "str | os.PathLike[str]", *, grid: Optional[Mapping[str, Union[st
         r["summary"] = json.loads(r.pop("summary_json"))
     return Sweep(path, results)
 
+
+
+class Study:
+    """A study folder (``kneesim study``; docs/studies.md): ``cases`` (specimen,
+    configuration, key, status, error, in case order), ``statistics_written``,
+    ``warnings``, ``report`` (study.json as a dict, once the statistics are written),
+    ``case_folder(i)``, and ``statistics(name)``: DIR/statistics/NAME.csv as a pandas
+    DataFrame."""
+
+    def __init__(self, path: str, result: dict) -> None:
+        self.path = path
+        self.name: str = result["name"]
+        self.cases: list[dict[str, Any]] = list(result["cases"])
+        self.statistics_written: bool = result["statistics_written"]
+        self.warnings: list[str] = list(result["warnings"])
+        self.report: dict[str, Any] = {}
+        if self.statistics_written:
+            with open(os.path.join(path, "study.json"), encoding="utf-8") as f:
+                self.report = json.load(f)
+
+    def case_folder(self, case: int) -> str:
+        return os.path.join(self.path, "cases", self.cases[case]["key"])
+
+    def statistics(self, name: str):
+        import pandas as pd
+        return pd.read_csv(os.path.join(self.path, "statistics", name if name.endswith(".csv") else name + ".csv"))
+
+    def __repr__(self) -> str:
+        done = sum(c["status"] == "complete" for c in self.cases)
+        return f"<kneesim.Study {self.name!r} {self.path!r}: {done}/{len(self.cases)} cases complete>"
+
+
+def study(file: "str | os.PathLike[str]", out: "str | os.PathLike[str]", *, workers: int = 0,
+          force: bool = False, shard: tuple[int, int] = (0, 1)) -> Study:
+    """Runs a paired study as ``kneesim study FILE --out DIR`` does (without its
+    figures; ``kneesim plot``-style figures: ``kneesim study`` or
+    plot/kneesim_study_plot.py): every specimen in every configuration on `workers`
+    threads (0: every core; the GIL is released), then the statistics
+    (DIR/statistics/*.csv), study.json and report.md. Resumable like a sweep: finished
+    cases are skipped. Raises InputError naming the study file's line, key and value."""
+    path = os.fspath(out)
+    result = _kneesim.study(os.fspath(file), path, int(workers), bool(force), int(shard[0]), int(shard[1]))
+    return Study(path, result)

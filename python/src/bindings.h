@@ -55,6 +55,8 @@ void BindModel(pybind11::module_& module);
 void BindResults(pybind11::module_& module);
 /// sweep (sweep_binding.cc).
 void BindSweep(pybind11::module_& module);
+/// study (study_binding.cc).
+void BindStudy(pybind11::module_& module);
 /// convert(values, from_, to, ...): rotation conventions on arrays (convert_binding.cc).
 void BindConvert(pybind11::module_& module);
 

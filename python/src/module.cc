@@ -30,5 +30,6 @@ PYBIND11_MODULE(_kneesim, m) {
   BindModel(m);
   BindResults(m);
   BindSweep(m);
+  BindStudy(m);
   BindConvert(m);
 }

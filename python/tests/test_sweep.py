@@ -49,3 +49,38 @@ def test_cases_as_dicts_and_bad_keys(scratch, short_loads):
         assert "no.such_key_mm" in str(e)
     else:
         raise AssertionError("an unknown key was swept")
+
+
+STUDY = """name = "py"
+[base]
+loads = "{loads}"
+[cohort]
+table = "{cohort}"
+[[configurations]]
+name = "base"
+reference = true
+[[configurations]]
+name = "raised"
+[configurations.overrides]
+"patella.height_offset_mm" = 1
+[statistics]
+quantities = ["patella_shift_mm"]
+flexion_step_deg = 10
+"""
+
+
+def test_a_study_gives_the_command_lines_statistics(scratch, short_loads):
+    cohort = scratch / "cohort.csv"
+    cohort.write_text("specimen,patellar_tendon.stiffness_N_per_mm\nA,400\nB,650\n")
+    file = scratch / "study.toml"
+    file.write_text(STUDY.format(loads=short_loads, cohort=cohort))
+    py = kneesim.study(file, scratch / "py-study", workers=2)
+    assert py.statistics_written and [c["status"] for c in py.cases] == ["complete"] * 4
+    assert [(c["specimen"], c["configuration"]) for c in py.cases] == [
+        ("A", "base"), ("A", "raised"), ("B", "base"), ("B", "raised")]
+    run_cli("study", file, "--out", scratch / "cli-study", "--workers", "2", "--no-plot", "--quiet")
+    statistics = sorted(p.relative_to(scratch / "cli-study") for p in (scratch / "cli-study" / "statistics").rglob("*.csv"))
+    assert statistics
+    for relative in statistics:
+        assert (scratch / "py-study" / relative).read_bytes() == (scratch / "cli-study" / relative).read_bytes(), relative
+    assert py.statistics("patella_shift_mm/mean_curves").shape[0] > 0

@@ -84,4 +84,20 @@ RunRequest BuildRunRequest(const RunInputs& in, const DataFolders& folders) {
   return request;
 }
 
+RunRequest BuildStudyRunRequest(const StudyDefinition& study, const DataFolders& folders) {
+  const std::string source = study.source.string();
+  RunInputs in;
+  in.activity = study.activity;
+  in.loads = study.loads;
+  if (study.body_weight_N > 0) in.load_options.body_weight_N = study.body_weight_N;
+  in.load_options.side = ParseKneeSide(study.side, source);
+  in.load_options.force_acts_on = ParseForceActsOn(study.force_on, source);
+  in.implant = study.implant;
+  in.configuration = study.config;
+  for (const auto& [key, value] : study.parameters) in.overrides.push_back(key + "=" + value);
+  in.strict_plausibility = study.strict;
+  in.activity_source = in.implant_source = in.override_source = source;
+  return BuildRunRequest(in, folders);
+}
+
 }  // namespace kneesim

@@ -13,6 +13,7 @@
 #include "kneesim/loads/activity_reconstruction.h"
 #include "kneesim/loads/load_series_reader.h"
 #include "kneesim/workflow/simulation_run.h"
+#include "kneesim/workflow/study_file.h"
 
 namespace kneesim {
 
@@ -53,5 +54,10 @@ struct RunInputs {
 /// request (output_dir left empty); request.inputs lists every file read, request.activity
 /// is the activity's name or "file". Throws InputError for bad input.
 RunRequest BuildRunRequest(const RunInputs& inputs, const DataFolders& folders);
+
+/// The base run of a study (StudyRequest::base): its [base] table (activity or loads,
+/// implant, configuration, [base.parameters], body weight, side, force_on, strict) read
+/// as BuildRunRequest reads a run's inputs; errors name the study file.
+RunRequest BuildStudyRunRequest(const StudyDefinition& study, const DataFolders& folders);
 
 }  // namespace kneesim
