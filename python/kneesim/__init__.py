@@ -18,7 +18,7 @@ Example::
     model = kneesim.Model(implant="kneesim-uc-size4",
                           parameters={"patellar_tendon.stiffness_N_per_mm": 500})
     run = model.run(kneesim.activity("knee-bend"), out="results/kb")
-    run["pf_force_N"].max(), run.summary["pf_force_N"]["value"]
+    run["pf_force_N"].max(), run.summary["results"]["peaks"]["pf_force_N"]["value"]
     df = run.to_pandas()
 
 Errors: bad input raises :class:`InputError` (a ValueError) with the attributes
