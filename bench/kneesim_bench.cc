@@ -6,7 +6,8 @@
 //
 //   ./build/kneesim_bench            contact evaluations and one knee-bend cycle
 //   ./build/kneesim_bench --contact  contact evaluations only
-//   ./build/kneesim_bench --cycle    the knee-bend cycles only
+//   ./build/kneesim_bench --cycle    the knee-bend cycles only: the default law and the augmented
+//                                    Lagrangian, built-in and GC6, as ratios against the first
 //   ./build/kneesim_bench --dynamic  the knee-bend cycles only, in the dynamic mode
 //   ./build/kneesim_bench --sweep    the published 3 x 7 sweep (tendon stiffness x patella
 //                                    height, knee bend) with 1 and 2 workers
@@ -22,6 +23,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "kneesim/fe/hertz_check.h"
 #include "kneesim/implant/implant_description_io.h"
@@ -182,9 +184,17 @@ void BenchAnalyticPairs() {
   }
 }
 
-// Returns the cycle's wall time, s.
-double BenchCycle(const std::string& name, const ImplantDescription& implant, const LoadSeries& loads,
-                  const KneeParameters& parameters) {
+// What one cycle cost.
+struct CycleCost {
+  std::string what;
+  double wall_s = 0.0;
+  int samples = 0;
+  double iterations_per_sample = 0.0;
+};
+
+// Runs one knee-bend cycle and returns its cost.
+CycleCost BenchCycle(const std::string& name, const ImplantDescription& implant, const LoadSeries& loads,
+                     const KneeParameters& parameters) {
   const auto build_start = Clock::now();
   const KneeModel model(implant, parameters);
   std::printf("%-18s model built in %.3f s (contact nodes, closest-point and distance-bound structures)\n",
@@ -228,14 +238,26 @@ double BenchCycle(const std::string& name, const ImplantDescription& implant, co
               name.c_str(), samples, std::filesystem::file_size(path) / 1e6, 1e3 * write_s, 1e3 * read_s,
               kDefaultCheckpointInterval_s, 100 * write_s / kDefaultCheckpointInterval_s);
   std::filesystem::remove(path);
-  return t;
+  return {name, t, samples, double(iterations) / std::max(1, samples)};
+}
+
+// The cycles of one run as ratios against the first, so the figures survive a
+// loaded machine (each cycle ran in the same minutes as the reference).
+void PrintCycleRatios(const std::vector<CycleCost>& costs) {
+  if (costs.empty()) return;
+  const CycleCost& reference = costs.front();
+  std::printf("\n%-44s %9s %10s %12s %9s\n", "knee-bend cycle", "s/cycle", "samples/s", "Newton/sample",
+              "x first");
+  for (const CycleCost& c : costs)
+    std::printf("%-44s %9.2f %10.1f %12.2f %9.2f\n", c.what.c_str(), c.wall_s, c.samples / c.wall_s,
+                c.iterations_per_sample, c.wall_s / reference.wall_s);
 }
 
 // One finite-element contact solve (CalculiX, one core) against one whole knee-bend
 // cycle, in the same run: the FE reference is the Hertz check at the mesh of its CTest
 // case (0.5 mm, docs/fe-reference.md), the cycle the built-in implant's.
 void BenchFeAgainstCycle(const ImplantDescription& implant, const LoadSeries& loads) {
-  const double cycle_s = BenchCycle("kneesim-uc-size4", implant, loads, KneeParameters{});
+  const double cycle_s = BenchCycle("kneesim-uc-size4", implant, loads, KneeParameters{}).wall_s;
   fe::HertzCheckOptions options;
   options.element_size_m = 0.5e-3;
   const std::filesystem::path work = std::filesystem::temp_directory_path() / "kneesim-bench-fe";
@@ -349,8 +371,28 @@ int main(int argc, char** argv) {
       if (have_gc6) BenchContact("gc6-dm", LoadGc6DmImplant(gc6), loads);
     }
     if (contact_only) return 0;
-    BenchCycle("kneesim-uc-size4", uc, loads, parameters);
-    if (have_gc6) BenchCycle("gc6-dm", LoadGc6DmImplant(gc6), loads, parameters);
+    // The default (compliant) law on the built-in implant first: the reference of the
+    // ratios; then the rigid insert (augmented Lagrangian) and GC6 with each law.
+    KneeParameters rigid = parameters;
+    rigid.contact.law.kind = ContactLawKind::kAugmentedLagrangian;
+    const std::string law = ToString(parameters.contact.law.kind);
+    std::vector<CycleCost> costs;
+    costs.push_back(BenchCycle("kneesim-uc-size4", uc, loads, parameters));
+    costs.back().what = "kneesim-uc-size4, " + law;
+    if (!dynamic) {  // the dynamic mode takes compliant laws only
+      costs.push_back(BenchCycle("kneesim-uc-size4 (AL)", uc, loads, rigid));
+      costs.back().what = "kneesim-uc-size4, augmented-lagrangian";
+    }
+    if (have_gc6) {
+      const ImplantDescription gc6_implant = LoadGc6DmImplant(gc6);
+      costs.push_back(BenchCycle("gc6-dm", gc6_implant, loads, parameters));
+      costs.back().what = "gc6-dm, " + law;
+      if (!dynamic) {
+        costs.push_back(BenchCycle("gc6-dm (AL)", gc6_implant, loads, rigid));
+        costs.back().what = "gc6-dm, augmented-lagrangian";
+      }
+    }
+    PrintCycleRatios(costs);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kneesim_bench: %s\n", e.what());
     return 1;

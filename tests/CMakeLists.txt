@@ -33,6 +33,7 @@ add_executable(kneesim_tests
   model/knee_dynamics_test.cc
   solvers/cycle_solver_test.cc
   solvers/quasi_static_cycle_test.cc
+  solvers/augmented_lagrangian_cycle_test.cc
   geometry/mesh_io_test.cc
   geometry/mesh_validation_test.cc
   geometry/mesh_shell_checks_test.cc

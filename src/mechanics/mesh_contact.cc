@@ -243,9 +243,9 @@ double MeshContactPair::EvaluateNode(int slot, const NodeContext& ctx, MeshConta
   const double reach =
       ctx.all_multipliers_zero ? ctx.zero_multiplier_reach : gap_bound.scale() * ctx.normal_law.CalcPressureReach(multiplier);
   // The spare motion (returned for a culled node) is measured against the reach at
-  // the sample's first penalty, the largest (the ramp only raises the penalty within
-  // a sample, the commit resets it), so that it holds across samples; a culled
-  // node's multiplier only falls (to its zero pressure, at the next update).
+  // the initial penalty, the largest (the updates only raise the penalty; a restored
+  // history's is no lower than the initial one), so that it holds across samples; a
+  // culled node's multiplier only falls (to its zero pressure, at the next update).
   auto widest_reach = [&] {
     return ctx.all_multipliers_zero ? ctx.widest_zero_multiplier_reach
                                     : gap_bound.scale() * normal_law_.CalcPressureReach(multiplier);
@@ -451,7 +451,11 @@ void MeshContactPair::CommitConfiguration(MeshContactState* state) const {
     }
   }
   history.has_committed = true;
-  history.penalty_scale = 1.0;
+  // The penalty is history as the multipliers are: the next sample starts at the
+  // penalty this one needed (Wriggers 2006 sec. 6.3: a penalty raised until the
+  // constraint holds). Reset to the initial penalty here, each sample repeated the
+  // ramp, and the few updates at a low penalty cost 28 Newton iterations a sample
+  // (docs/performance.md).
   // Permanent sets: the yielding nodes raise them.
   if (!normal_law_.HasPermanentSet()) return;
   std::vector<std::int32_t> points;

@@ -318,6 +318,14 @@ SampleResult QuasiStaticCycleSolver::SolveSample(int index, const LoadSample& lo
       diag.max_penetration =
           std::max(model_.tibiofemoral_contact().CalcMaxPenetration(state->tibiofemoral),
                    model_.patellofemoral_contact().CalcMaxPenetration(state->patellofemoral));
+      if (diagnostic_sink_ && augmented) {
+        char line[256];
+        std::snprintf(line, sizeof line, "sample %d update %d: penetration tf %.5f pf %.5f mm, penalty scale %g %g", index, update,
+                      model_.tibiofemoral_contact().CalcMaxPenetration(state->tibiofemoral) / units::kMillimetre,
+                      model_.patellofemoral_contact().CalcMaxPenetration(state->patellofemoral) / units::kMillimetre,
+                      state->tibiofemoral.history.penalty_scale, state->patellofemoral.history.penalty_scale);
+        diagnostic_sink_(line);
+      }
       if (!augmented || diag.max_penetration <= p.contact.law.penetration_tolerance) break;
       if (update >= p.contact.max_multiplier_updates) {
         std::ostringstream s;

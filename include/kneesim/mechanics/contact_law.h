@@ -14,9 +14,10 @@
 //     contact sheds its multiplier by only k_pen |delta| per update, while the load
 //     concentrates elsewhere: measured, 20 updates left 25 um on the knee), so each
 //     update also multiplies k_pen by penalty_growth (up to max_penalty_growth times
-//     its initial value, within one sample; Wriggers 2006 sec. 6.3 discusses such
-//     penalty updates), which bounds the penetration by p / k_pen whatever the
-//     multipliers do.
+//     its initial value; Wriggers 2006 sec. 6.3 discusses such penalty updates),
+//     which bounds the penetration by p / k_pen whatever the multipliers do. The
+//     raised k_pen is kept for the next samples, as the multipliers are, so the
+//     updates a sample needs are not repeated at every sample.
 // (b) Elastic foundation (the compliant polyethylene layer; Bei & Fregly 2004,
 //     Med Eng Phys 26:777; Blankevoort et al. 1991):  p = k * delta for delta > 0,
 //     k = E (1 - nu) / ((1 + nu)(1 - 2 nu) h), E Young's modulus (Pa), nu Poisson's

@@ -63,7 +63,8 @@ struct ContactRegionSummary {
 struct MeshContactHistory {
   /// Augmented-Lagrangian multiplier lambda_i per node, Pa; empty: every one is zero.
   std::vector<double> multiplier;
-  double penalty_scale = 1.0;   ///< k_pen / initial k_pen in this sample's updates
+  /// k_pen / initial k_pen, >= 1: raised by the updates, kept from sample to sample.
+  double penalty_scale = 1.0;
   double max_multiplier = 0.0;  ///< max_i lambda_i, Pa (bounds every node's reach)
   /// Friction slip is measured from each node's anchor: kept_anchors_A[k] (A, m) for
   /// the node kept_anchor_nodes[k] (ascending), the nodes that kept slip at the last
@@ -216,7 +217,8 @@ class MeshContactPair {
 
   /// Augmented-Lagrangian (Uzawa) update after an equilibrium solve:
   /// lambda_i <- p_i = max(0, lambda_i + k_pen delta_i) (onset-smoothed), and k_pen
-  /// grows by the law's penalty_growth (CommitConfiguration resets it). Returns the largest penetration of
+  /// grows by the law's penalty_growth up to its max_penalty_growth (and stays there
+  /// for the next samples: it is history). Returns the largest penetration of
   /// the last evaluation (m), which the caller compares with the tolerance.
   double UpdateMultipliers(MeshContactState* state) const;
 
