@@ -189,6 +189,7 @@ struct CycleCost {
   std::string what;
   double wall_s = 0.0;
   int samples = 0;
+  int total_samples = 0;
   double iterations_per_sample = 0.0;
 };
 
@@ -238,7 +239,7 @@ CycleCost BenchCycle(const std::string& name, const ImplantDescription& implant,
               name.c_str(), samples, std::filesystem::file_size(path) / 1e6, 1e3 * write_s, 1e3 * read_s,
               kDefaultCheckpointInterval_s, 100 * write_s / kDefaultCheckpointInterval_s);
   std::filesystem::remove(path);
-  return {name, t, samples, double(iterations) / std::max(1, samples)};
+  return {name, t, samples, int(loads.samples.size()), double(iterations) / std::max(1, samples)};
 }
 
 // The cycles of one run as ratios against the first, so the figures survive a
@@ -246,11 +247,17 @@ CycleCost BenchCycle(const std::string& name, const ImplantDescription& implant,
 void PrintCycleRatios(const std::vector<CycleCost>& costs) {
   if (costs.empty()) return;
   const CycleCost& reference = costs.front();
-  std::printf("\n%-44s %9s %10s %12s %9s\n", "knee-bend cycle", "s/cycle", "samples/s", "Newton/sample",
+  // A cycle that stopped early is compared per sample, and says so.
+  std::printf("\n%-40s %9s %10s %13s %8s\n", "knee-bend cycle", "s/cycle", "samples/s", "Newton/sample",
               "x first");
-  for (const CycleCost& c : costs)
-    std::printf("%-44s %9.2f %10.1f %12.2f %9.2f\n", c.what.c_str(), c.wall_s, c.samples / c.wall_s,
-                c.iterations_per_sample, c.wall_s / reference.wall_s);
+  const double reference_rate = reference.samples / reference.wall_s;
+  for (const CycleCost& c : costs) {
+    const double rate = c.samples / c.wall_s;
+    std::printf("%-40s %9.2f %10.1f %13.2f %8.2f", c.what.c_str(), c.wall_s, rate, c.iterations_per_sample,
+                reference_rate / rate);
+    if (c.samples < c.total_samples) std::printf("  (stopped after %d/%d samples: per sample)", c.samples, c.total_samples);
+    std::printf("\n");
+  }
 }
 
 // One finite-element contact solve (CalculiX, one core) against one whole knee-bend
