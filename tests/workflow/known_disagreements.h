@@ -52,9 +52,6 @@ inline constexpr KnownDisagreement kKnownDisagreements[] = {
     {"knee-bend on gc6-dm peak patello-femoral force / published", 1.095, 0.006, "item 1"},
     {"knee-bend on gc6-dm max femoral AP translation / published", 0.768, 0.005, "item 4"},
     {"knee-bend on gc6-dm max tibial rotation / published", 0.710, 0.005, "item 5"},
-    // Rigid (augmented Lagrangian) against elastoplastic polyethylene, RMS difference of
-    // the tibial moment curves / peak, published < 4 % (M_y 2.7 % and M_z 3.7 % agree).
-    {"knee-bend rigid vs compliant M_x curve difference", 0.0516, 0.0005, "item 7"},
     // Sauer et al. 2022's resurfacing study, 8 virtual specimens on the rig squat: the
     // centred button medializes the patella by 2.7 +- 1.2 mm in the cadavers (band: mean
     // +- SD), 0.852 mm here (recorded 2026-12-20 by the test "Validation: the
