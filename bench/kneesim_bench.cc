@@ -8,7 +8,8 @@
 //   ./build/kneesim_bench --contact  contact evaluations only
 //   ./build/kneesim_bench --cycle    the knee-bend cycles only: the default law and the augmented
 //                                    Lagrangian, built-in and GC6, as ratios against the first
-//   ./build/kneesim_bench --dynamic  the knee-bend cycles only, in the dynamic mode
+//   ./build/kneesim_bench --dynamic  the knee-bend cycles in the dynamic mode, against the
+//                                    built-in quasi-static cycle of the same run
 //   ./build/kneesim_bench --sweep    the published 3 x 7 sweep (tendon stiffness x patella
 //                                    height, knee bend) with 1 and 2 workers
 //   ./build/kneesim_bench --mesh-convergence   the downward knee bend at 2, 1.4, 1, 0.7 mm
@@ -384,8 +385,15 @@ int main(int argc, char** argv) {
     rigid.contact.law.kind = ContactLawKind::kAugmentedLagrangian;
     const std::string law = ToString(parameters.contact.law.kind);
     std::vector<CycleCost> costs;
+    if (dynamic) {  // the dynamic mode against the quasi-static one, in the same run
+      KneeParameters quasi_static = parameters;
+      quasi_static.dynamics.is_dynamic_mode = false;
+      costs.push_back(BenchCycle("kneesim-uc-size4", uc, loads, quasi_static));
+      costs.back().what = "kneesim-uc-size4, " + law + ", quasi-static";
+    }
+    const std::string mode = dynamic ? ", dynamic" : "";
     costs.push_back(BenchCycle("kneesim-uc-size4", uc, loads, parameters));
-    costs.back().what = "kneesim-uc-size4, " + law;
+    costs.back().what = "kneesim-uc-size4, " + law + mode;
     if (!dynamic) {  // the dynamic mode takes compliant laws only
       costs.push_back(BenchCycle("kneesim-uc-size4 (AL)", uc, loads, rigid));
       costs.back().what = "kneesim-uc-size4, augmented-lagrangian";
@@ -393,7 +401,7 @@ int main(int argc, char** argv) {
     if (have_gc6) {
       const ImplantDescription gc6_implant = LoadGc6DmImplant(gc6);
       costs.push_back(BenchCycle("gc6-dm", gc6_implant, loads, parameters));
-      costs.back().what = "gc6-dm, " + law;
+      costs.back().what = "gc6-dm, " + law + mode;
       if (!dynamic) {
         costs.push_back(BenchCycle("gc6-dm (AL)", gc6_implant, loads, rigid));
         costs.back().what = "gc6-dm, augmented-lagrangian";
