@@ -249,12 +249,12 @@ void PrintCycleRatios(const std::vector<CycleCost>& costs) {
   if (costs.empty()) return;
   const CycleCost& reference = costs.front();
   // A cycle that stopped early is compared per sample, and says so.
-  std::printf("\n%-40s %9s %10s %13s %8s\n", "knee-bend cycle", "s/cycle", "samples/s", "Newton/sample",
+  std::printf("\n%-46s %9s %10s %13s %8s\n", "knee-bend cycle", "s/cycle", "samples/s", "Newton/sample",
               "x first");
   const double reference_rate = reference.samples / reference.wall_s;
   for (const CycleCost& c : costs) {
     const double rate = c.samples / c.wall_s;
-    std::printf("%-40s %9.2f %10.1f %13.2f %8.2f", c.what.c_str(), c.wall_s, rate, c.iterations_per_sample,
+    std::printf("%-46s %9.2f %10.1f %13.2f %8.2f", c.what.c_str(), c.wall_s, rate, c.iterations_per_sample,
                 reference_rate / rate);
     if (c.samples < c.total_samples) std::printf("  (stopped after %d/%d samples: per sample)", c.samples, c.total_samples);
     std::printf("\n");
