@@ -206,7 +206,7 @@ void QuasiStaticCycleSolver::SeatBodies(const LoadSplit& split, KneeState* state
     pair.SetZero();
     model_.tibiofemoral_contact().Evaluate(X_GF, MakeRigidTransform(Matrix3::Identity(), p_GI0 + Vector3(0, 0, dz)),
                                            &state->tibiofemoral, &pair, false);
-    return pair.wrench(5) - target_z;  // z force on the femur
+    return pair.force_on_A().z() - target_z;  // z force on the femur
   };
   state->q.p_GI = p_GI0 + Vector3(0, 0, Bisect(tibial_excess, -kSeatingRange, kSeatingRange, kSeatingSteps));
 
