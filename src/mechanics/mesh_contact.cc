@@ -11,6 +11,10 @@
 
 namespace kneesim {
 namespace {
+
+// What EvaluateNode returns for a node it queried: no spare motion, so its cluster
+// is visited again at the next evaluation.
+constexpr double kNodeQueried = -1.0;
 // Tangential distance beyond an open patch's boundary over which a node's force
 // fades out (m): the order of the articular edges' rounding (1 mm on kneesim's
 // implants) and of the meshes' edge lengths.
@@ -221,83 +225,61 @@ void MeshContactPair::Evaluate(const RigidTransform& X_WA, const RigidTransform&
   forces.AddTo(ctx.R_WA, ctx.o_A, ctx.o_B, with_stiffness, pair);
 }
 
-double MeshContactPair::EvaluateNode(int slot, const NodeContext& ctx, MeshContactState* state,
-                                     PointForceSum* forces) const {
+// (CalcWidestReach and AddNodeForce are inlined into EvaluateNode, the contact's
+// inner loop: called out of line they cost 2.5 % more instructions there, callgrind
+// on 60 knee-bend samples; inlined, 1.5 % more than the undivided function.)
+[[gnu::always_inline]] inline double MeshContactPair::CalcWidestReach(double multiplier, const NodeContext& ctx) const {
+  // The spare motion (returned for a culled node) is measured against the reach at
+  // the sample's first penalty, the largest (the ramp only raises the penalty within
+  // a sample, the commit resets it), so that it holds across samples; a culled
+  // node's multiplier only falls (to its zero pressure, at the next update).
+  return ctx.all_multipliers_zero ? ctx.widest_zero_multiplier_reach
+                                  : master_->smooth_gap_bound().scale() * normal_law_.CalcPressureReach(multiplier);
+}
+
+std::optional<double> MeshContactPair::CullByDistanceBound(int slot, const Vector3& y, double moved, double multiplier,
+                                                           double reach, const NodeContext& ctx,
+                                                           MeshContactState* state) const {
+  // Beyond the ball of its clearance the master's distance bound may still keep the
+  // node out of reach: farther than the reach, the fade beyond a boundary and the
+  // offset of the facets within its distance (at most the distance to a near
+  // triangle), no force acts, and if the straight path from the last known place
+  // passes no closer to the surface than zero (moved < both distance bounds' sum,
+  // each 1-Lipschitz) the node has not crossed it. It is culled from here on the
+  // bound, which spares the exact query far from the surface, the costly global
+  // one. Its closest facet point stays within 3 times the upper bound of here, so
+  // within 4 times it of the near triangle.
+  double& clearance = state->caches.clearance[slot];
+  const double lower = master_->CalcDistanceLowerBound(y) - kBoundaryFade;
+  if (!(lower > reach && moved < clearance + lower)) return std::nullopt;
+  std::int32_t near_triangle = -1;
+  const double upper = master_->CalcDistanceUpperBound(y, &near_triangle);
+  const double bound = lower - master_->smooth_gap_bound().CalcOffset(near_triangle, 4 * upper);
+  if (!(bound > reach)) return std::nullopt;
+  state->caches.last_query_y_A[slot] = y;
+  clearance = bound;
+  state->results.gap[cluster_nodes_[slot]] = bound;
+  return bound - CalcWidestReach(multiplier, ctx);
+}
+
+[[gnu::always_inline]] inline void MeshContactPair::AddNodeForce(int slot, const Vector3& y, const ClosestPoint& cp,
+                                                                bool boundary, double offset, double multiplier,
+                                                                const NodeContext& ctx, MeshContactState* state,
+                                                                PointForceSum* forces) const {
   const int i = cluster_nodes_[slot];
   const Vector3& p_B = cluster_node_positions_B_[slot];
-  const Vector3 y = ctx.X_AB * p_B;  // (its results are zero: see Evaluate)
   const MeshContactHistory& history = state->history;
   MeshContactCaches& caches = state->caches;
   MeshContactResults& results = state->results;
-  std::int32_t& hint_triangle = caches.hint_triangle[slot];
   double& clearance = caches.clearance[slot];
-  Vector3& last_query_y_A = caches.last_query_y_A[slot];
-
-  // Culling. A node's clearance is its facet distance at the last query less the
-  // smooth surface's offset from the facets there (SmoothGapBound): it carries no
-  // force while it stays within clearance - scale * reach of where it was, reach
-  // the distance from the smooth surface at which its pressure starts.
-  const SmoothGapBound& gap_bound = master_->smooth_gap_bound();
-  // (While every multiplier is zero, the usual case, its reach is the context's.)
-  const double multiplier = ctx.all_multipliers_zero ? 0.0 : history.multiplier[i];
-  const double reach =
-      ctx.all_multipliers_zero ? ctx.zero_multiplier_reach : gap_bound.scale() * ctx.normal_law.CalcPressureReach(multiplier);
-  // The spare motion (returned for a culled node) is measured against the reach at
-  // the initial penalty, the largest (the updates only raise the penalty; a restored
-  // history's is no lower than the initial one), so that it holds across samples; a
-  // culled node's multiplier only falls (to its zero pressure, at the next update).
-  auto widest_reach = [&] {
-    return ctx.all_multipliers_zero ? ctx.widest_zero_multiplier_reach
-                                    : gap_bound.scale() * normal_law_.CalcPressureReach(multiplier);
-  };
-  if (hint_triangle >= 0 && clearance > reach) {
-    const double moved = (y - last_query_y_A).norm();
-    if (moved < clearance - reach) return clearance - widest_reach() - moved;  // (its gap stays the last one)
-    // Beyond that ball the master's distance bound may still keep the node out of
-    // reach: farther than the reach, the fade beyond a boundary and the offset of
-    // the facets within its distance (at most the distance to a near triangle), no
-    // force acts, and if the straight path from the last known place passes no
-    // closer to the surface than zero (moved < both distance bounds' sum, each
-    // 1-Lipschitz) the node has not crossed it. It is culled from here on the
-    // bound, which spares the exact query far from the surface, the costly global
-    // one. Its closest facet point stays within 3 times the upper bound of here, so
-    // within 4 times it of the near triangle.
-    const double lower = master_->CalcDistanceLowerBound(y) - kBoundaryFade;
-    if (lower > reach && moved < clearance + lower) {
-      std::int32_t near_triangle = -1;
-      const double upper = master_->CalcDistanceUpperBound(y, &near_triangle);
-      const double bound = lower - gap_bound.CalcOffset(near_triangle, 4 * upper);
-      if (bound > reach) {
-        last_query_y_A = y;
-        clearance = bound;
-        results.gap[i] = bound;
-        return bound - widest_reach();
-      }
-    }
-  }
-  const ClosestPoint cp = master_->FindClosestPoint(y, hint_triangle, &results.counters);
-  hint_triangle = cp.triangle;
-  last_query_y_A = y;
-  // A node culled from here moves less than its distance d, so its closest facet
-  // point then lies within 3 d of here, 4 d of this closest point's triangle: the
-  // offset of the facets within that.
-  const double offset = gap_bound.CalcOffset(cp.triangle, 4 * std::abs(cp.signed_distance));
-  clearance = cp.signed_distance - offset;
-  results.gap[i] = cp.signed_distance;
-  // Out of reach by that clearance, the node carries no force, as it would if culled
-  // here: its smooth gap exceeds the pressure's reach (SmoothGapBound), and it keeps
-  // its facet distance as gap. Most queried nodes are near the surface but out of
-  // contact. (Beyond an open boundary the fade below sets the clearance.)
-  const bool boundary = master_->IsBoundaryFeature(cp.triangle, cp.feature);
-  // (A permanent set only shortens the reach: the culling above ignores it.)
+  // (A permanent set only shortens the reach: the culling ignores it.)
   const double permanent_set = caches.set_index[i] < 0 ? 0.0 : history.permanent_set[caches.set_index[i]];
-  if (!boundary && clearance > reach) return -1.0;
   // Gap, normal and their derivatives on the smooth surface through the facets;
   // the derivatives only for a node that carries pressure.
   MeshProximity::SmoothSurfacePoint surface = master_->CalcSmoothSurface(cp, y, false);
   if (!boundary && ctx.normal_law.CalcPressure(-surface.gap, multiplier, permanent_set).pressure <= 0) {
     results.gap[i] = surface.gap;
-    return -1.0;
+    return;
   }
   if (ctx.with_stiffness) master_->AddSmoothSurfaceDerivatives(cp, y, &surface);
   // Beyond an open patch's boundary the gap is measured to the surface continued by
@@ -312,11 +294,11 @@ double MeshContactPair::EvaluateNode(int slot, const NodeContext& ctx, MeshConta
     const Vector3 r_t = r - surface.gap * surface.n;
     const double s = r_t.norm();
     if (s >= kBoundaryFade) {
-      // Out of reach until it has moved s - kBoundaryFade (culling above, which
-      // takes off the reach as well: whatever the reach then, that is sooner).
+      // Out of reach until it has moved s - kBoundaryFade (culling, which takes off
+      // the reach as well: whatever the reach then, that is sooner).
       clearance = s - kBoundaryFade;
       results.gap[i] = std::abs(cp.signed_distance);
-      return -1.0;
+      return;
     }
     // In the fade zone the gap is measured to the tangent plane, which the facet
     // distance does not bound (a node 0.5 mm beyond the rim and 0.05 mm above the
@@ -337,7 +319,7 @@ double MeshContactPair::EvaluateNode(int slot, const NodeContext& ctx, MeshConta
   results.gap[i] = surface.gap;
   const double delta = -surface.gap;
   const PressureAndSlope law = ctx.normal_law.CalcPressure(delta, multiplier, permanent_set);
-  if (!(weight * law.pressure > 0)) return -1.0;
+  if (!(weight * law.pressure > 0)) return;
   const double a = node_area_[i];
   const Vector3& n = surface.n;
   const Matrix3& N_y = surface.dn_dp;
@@ -379,7 +361,55 @@ double MeshContactPair::EvaluateNode(int slot, const NodeContext& ctx, MeshConta
   } else {
     forces->Add(y, f_A);
   }
-  return -1.0;
+}
+
+double MeshContactPair::EvaluateNode(int slot, const NodeContext& ctx, MeshContactState* state,
+                                     PointForceSum* forces) const {
+  const int i = cluster_nodes_[slot];
+  const Vector3& p_B = cluster_node_positions_B_[slot];
+  const Vector3 y = ctx.X_AB * p_B;  // (its results are zero: see Evaluate)
+  const MeshContactHistory& history = state->history;
+  MeshContactCaches& caches = state->caches;
+  MeshContactResults& results = state->results;
+  std::int32_t& hint_triangle = caches.hint_triangle[slot];
+  double& clearance = caches.clearance[slot];
+  Vector3& last_query_y_A = caches.last_query_y_A[slot];
+
+  // Culling. A node's clearance is its facet distance at the last query less the
+  // smooth surface's offset from the facets there (SmoothGapBound): it carries no
+  // force while it stays within clearance - scale * reach of where it was, reach
+  // the distance from the smooth surface at which its pressure starts.
+  const SmoothGapBound& gap_bound = master_->smooth_gap_bound();
+  // (While every multiplier is zero, the usual case, its reach is the context's.)
+  const double multiplier = ctx.all_multipliers_zero ? 0.0 : history.multiplier[i];
+  const double reach =
+      ctx.all_multipliers_zero ? ctx.zero_multiplier_reach : gap_bound.scale() * ctx.normal_law.CalcPressureReach(multiplier);
+  if (hint_triangle >= 0 && clearance > reach) {
+    // Within the ball of its clearance about its last query, it stays culled (the
+    // common case, kept here: most nodes end at this line).
+    const double moved = (y - last_query_y_A).norm();
+    if (moved < clearance - reach) return clearance - CalcWidestReach(multiplier, ctx) - moved;  // (its gap stays the last one)
+    if (const std::optional<double> spare = CullByDistanceBound(slot, y, moved, multiplier, reach, ctx, state))
+      return *spare;
+  }
+
+  const ClosestPoint cp = master_->FindClosestPoint(y, hint_triangle, &results.counters);
+  hint_triangle = cp.triangle;
+  last_query_y_A = y;
+  // A node culled from here moves less than its distance d, so its closest facet
+  // point then lies within 3 d of here, 4 d of this closest point's triangle: the
+  // offset of the facets within that.
+  const double offset = gap_bound.CalcOffset(cp.triangle, 4 * std::abs(cp.signed_distance));
+  clearance = cp.signed_distance - offset;
+  results.gap[i] = cp.signed_distance;
+  // Out of reach by that clearance, the node carries no force, as it would if culled
+  // here: its smooth gap exceeds the pressure's reach (SmoothGapBound), and it keeps
+  // its facet distance as gap. Most queried nodes are near the surface but out of
+  // contact. (Beyond an open boundary the fade below sets the clearance.)
+  const bool boundary = master_->IsBoundaryFeature(cp.triangle, cp.feature);
+  if (!boundary && clearance > reach) return kNodeQueried;
+  AddNodeForce(slot, y, cp, boundary, offset, multiplier, ctx, state, forces);
+  return kNodeQueried;
 }
 
 std::vector<ContactRegionSummary> MeshContactPair::Summarise(const RigidTransform& X_WA,

@@ -28,6 +28,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "kneesim/common/field_list.h"
@@ -246,6 +247,19 @@ class MeshContactPair {
   /// Adds the force of the node in `slot` to `forces`. Returns how far the node may move from here
   /// and stay culled (m), or a negative number if it was queried.
   double EvaluateNode(int slot, const NodeContext& ctx, MeshContactState* state, PointForceSum* forces) const;
+  /// The reach (m) against which a culled node's spare motion is measured: at the
+  /// sample's first penalty, the widest.
+  double CalcWidestReach(double multiplier, const NodeContext& ctx) const;
+  /// The culling of EvaluateNode beyond the ball of a node's clearance: the spare
+  /// motion (m) of a node at `y` (A), `moved` from its last query, that the master's
+  /// distance bound keeps out of `reach`; nothing if it must be queried.
+  std::optional<double> CullByDistanceBound(int slot, const Vector3& y, double moved, double multiplier, double reach,
+                                            const NodeContext& ctx, MeshContactState* state) const;
+  /// The contact law of EvaluateNode for a queried node at `y` with closest point
+  /// `cp`: its gap on the smooth surface, the boundary fade, the normal and friction
+  /// forces and their stiffness, added to `forces` and written to its results.
+  void AddNodeForce(int slot, const Vector3& y, const ClosestPoint& cp, bool boundary, double offset,
+                    double multiplier, const NodeContext& ctx, MeshContactState* state, PointForceSum* forces) const;
   /// The history's sparse permanent sets raised by the last evaluation's trial sets,
   /// ascending by node (what CommitConfiguration keeps and Summarise reports).
   void CalcSetsAfterCommit(const MeshContactState& state, std::vector<std::int32_t>* nodes,
