@@ -274,7 +274,10 @@ const std::vector<Entry>& Entries() {
         {"mcl_tibial", &ComponentPlacement::mcl_tibial_offset},
         {"lcl_femoral", &ComponentPlacement::lcl_femoral_offset},
         {"lcl_tibial", &ComponentPlacement::lcl_tibial_offset}};
-    for (const auto& [name, field] : attachments) {
+    for (const auto& attachment : attachments) {
+      // (Copies, not structured bindings: clang 14, the fuzz build's, cannot capture those.)
+      const char* const name = attachment.first;
+      Vector3 ComponentPlacement::*const field = attachment.second;
       for (int axis = 0; axis < 3; ++axis) {
         const std::string a(1, "xyz"[axis]);
         v.push_back(Real(std::string("attachments.") + name + "_offset_" + a + "_mm",
